@@ -8,6 +8,8 @@ geometry degenerate (the same point twice).
 Pixels follow GDAL's convention (column, row; origin at the top-left corner of the photo).
 """
 
+from functools import lru_cache
+
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
@@ -34,6 +36,15 @@ def pixels_outside(pixel_xy, width, height, slack_px=EDGE_SLACK_PX):
 _BRUTE_FORCE_UP_TO = 64
 
 
+@lru_cache(maxsize=256)
+def every_pair(n):
+    """Index arrays (i, j) of every pair i < j of ``n`` rows, ``np.triu_indices(n, 1)``: kept per n (read-only),
+    as each photo's checks and solver ask for them several times."""
+    first, second = np.triu_indices(n, k=1)
+    first.flags.writeable = second.flags.writeable = False
+    return first, second
+
+
 def close_pairs(values, radius, groups=None):
     """(k, 2) index pairs ``i < j`` of rows of ``values`` within ``radius`` of each other (Euclidean), sorted;
     with ``groups`` (n,) only pairs within one group (e.g. one photo). A k-d tree: linear in n, not quadratic."""
@@ -42,9 +53,9 @@ def close_pairs(values, radius, groups=None):
         return np.zeros((0, 2), dtype=int)
     if groups is None and len(values) <= _BRUTE_FORCE_UP_TO:
         # One photo's few GCPs: every pair's distance costs less than building a tree.
-        first, second = np.triu_indices(len(values), k=1)
+        first, second = every_pair(len(values))
         offsets = values[first] - values[second]
-        near = np.sqrt(np.einsum("ij,ij->i", offsets, offsets)) <= radius
+        near = np.einsum("ij,ij->i", offsets, offsets) <= radius * radius
         return np.column_stack([first[near], second[near]])
     if groups is not None:
         # Each group shifted clear of the others along the first axis: the tree finds no pair across groups

@@ -94,10 +94,34 @@ def _rotvec_to_matrix_one(x, y, z):
 
 def opk_jacobian_rad(world_to_camera, epsilon=1e-7):
     """d(omega, phi, kappa)/d(delta) (3x3, radians per radian) for a small rotation delta applied in the camera
-    frame, ``R <- expm([delta]x) R``: central differences of the conversion, all six perturbed rotations
-    converted at once (smooth away from phi = +-90 degrees)."""
+    frame, ``R <- expm([delta]x) R``. Analytic: with M = (PATB R)^T (camera -> world, PATB axes), dM/d(delta_k)
+    = -R^T [e_k]x PATB, and each angle's atan2 differentiated, d atan2(y, x) = (x dy - y dx) / (x^2 + y^2).
+    Near phi = +-90 degrees (gimbal lock), where those denominators vanish, central differences of the
+    conversion (step ``epsilon``) as before."""
+    world_to_camera = np.asarray(world_to_camera, dtype=float)
+    m = (PATB_TO_CV @ world_to_camera).T
+    cos_phi2 = m[0, 0] ** 2 + m[0, 1] ** 2
+    if cos_phi2 < _ANALYTIC_COS_PHI**2:
+        return _opk_jacobian_by_differences(world_to_camera, epsilon)
+    dm = -np.einsum("ji,kjl,lm->kim", world_to_camera, _AXIS_GENERATORS, PATB_TO_CV)  # (delta k, 3, 3)
+    cos_phi = math.sqrt(cos_phi2)
+    d_omega = (m[1, 2] * dm[:, 2, 2] - m[2, 2] * dm[:, 1, 2]) / (m[1, 2] ** 2 + m[2, 2] ** 2)
+    d_cos_phi = (m[0, 0] * dm[:, 0, 0] + m[0, 1] * dm[:, 0, 1]) / cos_phi
+    d_phi = (cos_phi * dm[:, 0, 2] - m[0, 2] * d_cos_phi) / (m[0, 2] ** 2 + cos_phi2)
+    d_kappa = (m[0, 1] * dm[:, 0, 0] - m[0, 0] * dm[:, 0, 1]) / cos_phi2
+    return np.stack([d_omega, d_phi, d_kappa])
+
+
+# Below this cos(phi) the OPK Jacobian is taken by differences (the analytic one divides by cos(phi)^2).
+_ANALYTIC_COS_PHI = 1e-4
+_AXIS_GENERATORS = np.array([[[0.0, 0, 0], [0, 0, -1], [0, 1, 0]], [[0, 0, 1], [0, 0, 0], [-1, 0, 0]],
+                             [[0, -1, 0], [1, 0, 0], [0, 0, 0]]])  # [e_k]x for the three axes
+
+
+def _opk_jacobian_by_differences(world_to_camera, epsilon):
+    """:func:`opk_jacobian_rad` by central differences of the conversion, all six perturbed rotations at once."""
     deltas = np.concatenate([np.eye(3), -np.eye(3)]) * epsilon
-    opk = world_to_camera_to_opk(rotvec_to_matrix(deltas) @ np.asarray(world_to_camera, dtype=float))
+    opk = world_to_camera_to_opk(rotvec_to_matrix(deltas) @ world_to_camera)
     return np.radians((opk[:3] - opk[3:] + 180) % 360 - 180).T / (2 * epsilon)
 
 

@@ -14,8 +14,11 @@ control, where it is well conditioned.
 """
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
+
+from ..checks import every_pair
 
 # Up to this many points every pair is used (n(n-1)/2 <= 2016); beyond it each point joins a fixed number
 # of pairs, so the cost stays linear in n.
@@ -27,6 +30,7 @@ MAX_HALVINGS = 12
 # An iteration that lowers sum(F^2) by less than this fraction ends that start: with noisy rays F cannot
 # reach zero and Gauss-Newton then creeps; the maximum-likelihood refinement that follows finishes the job.
 RELATIVE_DECREASE = 1e-4
+_IDENTITY = np.eye(3)
 
 
 @dataclass
@@ -38,14 +42,17 @@ class InnerProductSolution:
     stop: str = ""  # why the iteration ended
 
 
+@lru_cache(maxsize=64)
 def point_pairs(n, seed=0):
-    """Index arrays (i, j) of the point pairs used: all pairs for small n, O(n) pairs for large n."""
+    """Index arrays (i, j) of the point pairs used: all pairs for small n, O(n) pairs for large n. Kept per
+    (n, seed), read-only: every start and every photo of that size uses the same."""
     if n <= ALL_PAIRS_UP_TO:
-        return np.triu_indices(n, k=1)
+        return every_pair(n)
     order = np.random.default_rng(seed).permutation(n)
     offsets = np.arange(1, PAIRS_PER_POINT // 2 + 1)
     first = np.repeat(order, offsets.size)
     second = order[(np.repeat(np.arange(n), offsets.size) + np.tile(offsets, n)) % n]
+    first.flags.writeable = second.flags.writeable = False
     return first, second
 
 
@@ -59,9 +66,8 @@ def pair_residuals(position, points_a, points_b, cos_theta):
     length_b = np.sqrt(np.einsum("...i,...i->...", to_b, to_b))
     residual = np.einsum("...i,...i->...", to_a, to_b) - length_a * length_b * cos_theta
     # dL_a/dC L_b = -(P_a - C) L_b / L_a; a camera exactly on a point contributes no gradient.
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratio_ba = np.where(length_a > 0, length_b / length_a, 0.0)
-        ratio_ab = np.where(length_b > 0, length_a / length_b, 0.0)
+    ratio_ba = np.divide(length_b, length_a, out=np.zeros_like(length_a), where=length_a > 0)
+    ratio_ab = np.divide(length_a, length_b, out=np.zeros_like(length_b), where=length_b > 0)
     jacobian = (2 * position - (points_a + points_b)) + cos_theta[..., None] * (
         to_a * ratio_ba[..., None] + to_b * ratio_ab[..., None]
     )
@@ -109,7 +115,10 @@ def _gauss_newton(position, object_xyz, points_a, points_b, cos_theta, max_itera
         # The paper's eq. 5: delta = (J^T J)^-1 J^T B with B = -F.
         normal = np.einsum("mi,mj->ij", jacobian, jacobian)  # einsum: no threaded BLAS (see refine)
         try:
-            step = np.linalg.solve(normal + 1e-14 * np.trace(normal) * np.eye(3), -np.einsum("mi,m->i", jacobian, residual))
+            # LAPACK's solve, as the arrays over many photos take it (.batched): the stop tests near convergence
+            # are decided at rounding level, and both must decide them alike.
+            step = np.linalg.solve(normal + (1e-14 * normal.trace()) * _IDENTITY,
+                                   -np.einsum("mi,m->i", jacobian, residual))
         except np.linalg.LinAlgError:
             stop = "singular normal equations"
             break

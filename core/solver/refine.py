@@ -45,28 +45,39 @@ def project_points(object_xyz, camera, position, world_to_camera):
 def projection_jacobian(camera_xyz, camera, world_to_camera):
     """d(pixel)/d(C, delta): (..., n, 2, 6), for points (..., n, 3) in the camera frame (batched over leading
     axes with one ``world_to_camera`` (..., 3, 3) per batch)."""
+    if not camera.has_distortion:
+        return _pinhole_jacobian(camera_xyz, camera, world_to_camera)
     x, y, z = np.moveaxis(camera_xyz, -1, 0)
     inverse_z = 1.0 / z
-    if camera.has_distortion:
-        dnormalised_dcamera = np.zeros(camera_xyz.shape[:-1] + (2, 3))
-        dnormalised_dcamera[..., 0, 0] = inverse_z
-        dnormalised_dcamera[..., 1, 1] = inverse_z
-        dnormalised_dcamera[..., 0, 2] = -x * inverse_z**2
-        dnormalised_dcamera[..., 1, 2] = -y * inverse_z**2
-        normalised = camera_xyz[..., :2] * inverse_z[..., None]
-        dpixel_dnormalised = camera.distortion_jacobian(normalised) * np.array([[camera.focal_px], [camera.focal_y_px]])
-        dpixel_dcamera = dpixel_dnormalised @ dnormalised_dcamera  # (..., n, 2, 3)
-    else:
-        # A pinhole: the focal lengths times d(x/z, y/z)/d(x, y, z), with no distortion Jacobian to multiply.
-        dpixel_dcamera = np.zeros(camera_xyz.shape[:-1] + (2, 3))
-        fx_z, fy_z = camera.focal_px * inverse_z, camera.focal_y_px * inverse_z
-        dpixel_dcamera[..., 0, 0] = fx_z
-        dpixel_dcamera[..., 1, 1] = fy_z
-        dpixel_dcamera[..., 0, 2] = -fx_z * x * inverse_z
-        dpixel_dcamera[..., 1, 2] = -fy_z * y * inverse_z
+    dnormalised_dcamera = np.zeros(camera_xyz.shape[:-1] + (2, 3))
+    dnormalised_dcamera[..., 0, 0] = inverse_z
+    dnormalised_dcamera[..., 1, 1] = inverse_z
+    dnormalised_dcamera[..., 0, 2] = -x * inverse_z**2
+    dnormalised_dcamera[..., 1, 2] = -y * inverse_z**2
+    normalised = camera_xyz[..., :2] * inverse_z[..., None]
+    dpixel_dnormalised = camera.distortion_jacobian(normalised) * np.array([[camera.focal_px], [camera.focal_y_px]])
+    dpixel_dcamera = dpixel_dnormalised @ dnormalised_dcamera  # (..., n, 2, 3)
     dcamera_dposition = -np.asarray(world_to_camera)[..., None, :, :]  # same for every point
     dcamera_ddelta = -skew(camera_xyz)  # delta x p = -[p]x delta
     return np.concatenate([dpixel_dcamera @ dcamera_dposition, dpixel_dcamera @ dcamera_ddelta], axis=-1)
+
+
+def _pinhole_jacobian(camera_xyz, camera, world_to_camera):
+    """:func:`projection_jacobian` of a camera without distortion, in closed form: with u = x / z, v = y / z,
+    d(column)/d(C) = -(fx / z) (R_x - u R_z) (R's rows; the point moves opposite to the camera) and, as the
+    point turns by ``delta x p``, d(column)/d(delta) = fx (-u v, 1 + u^2, -v), d(row)/d(delta) =
+    fy (-(1 + v^2), u v, u)."""
+    x, y, z = np.moveaxis(camera_xyz, -1, 0)
+    u, v = x / z, y / z
+    fx, fy = camera.focal_px, camera.focal_y_px
+    rows = np.asarray(world_to_camera)[..., None, :, :]  # (..., 1, 3, 3): one rotation for every point
+    jacobian = np.empty(camera_xyz.shape[:-1] + (2, 6))
+    jacobian[..., 0, :3] = (-fx / z)[..., None] * (rows[..., 0, :] - u[..., None] * rows[..., 2, :])
+    jacobian[..., 1, :3] = (-fy / z)[..., None] * (rows[..., 1, :] - v[..., None] * rows[..., 2, :])
+    uv = u * v
+    jacobian[..., 0, 3], jacobian[..., 0, 4], jacobian[..., 0, 5] = -fx * uv, fx * (1.0 + u * u), -fx * v
+    jacobian[..., 1, 3], jacobian[..., 1, 4], jacobian[..., 1, 5] = -fy * (1.0 + v * v), fy * uv, fy * u
+    return jacobian
 
 
 def normal_equations(jacobian, residual):
@@ -130,15 +141,14 @@ def refine_pose(object_xyz, pixel_xy, camera, position, world_to_camera, fix_pos
             # residual = observed - projected: the step solves J dp = r
             normal, gradient = normal_equations(jacobian, residual.reshape(-1))
         improved = False
+        diagonal = np.diag(np.diag(normal) + 1e-12)
         for _ in range(20):
-            damped = normal + damping * np.diag(np.diag(normal) + 1e-12)
             try:
-                step = np.linalg.solve(damped, gradient)
+                step = np.linalg.solve(normal + damping * diagonal, gradient)
             except np.linalg.LinAlgError:
                 damping *= 10
                 continue
-            full_step = np.zeros(6)
-            full_step[free] = step
+            full_step = step if not fix_position else np.concatenate([np.zeros(3), step])
             trial_position = position + full_step[:3]
             trial_rotation = rotvec_to_matrix(full_step[3:]) @ rotation
             trial_projected, trial_camera_xyz = project_points(object_xyz, camera, trial_position, trial_rotation)
@@ -156,7 +166,7 @@ def refine_pose(object_xyz, pixel_xy, camera, position, world_to_camera, fix_pos
             trial_position, trial_rotation, trial_camera_xyz, trial_residual, trial_cost)
         full_jacobian = projection_jacobian(camera_xyz, camera, rotation)
         damping = max(damping / 10, 1e-12)
-        if np.linalg.norm(step) <= tolerance * (1 + np.linalg.norm(position)) or relative_decrease < 1e-12:
+        if np.sqrt(step @ step) <= tolerance * (1 + np.sqrt(position @ position)) or relative_decrease < 1e-12:
             converged = True
             break
     objective = None

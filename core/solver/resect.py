@@ -608,16 +608,11 @@ def _flagged(adjustment, inliers, ids, warnings, tested):
 
 
 def _decisions(adjustment, inliers, tested):
-    failing = adjustment.failing
-    decisions = []
-    for i, inlier in enumerate(inliers):
-        if not inlier:
-            decisions.append("blunder")
-        elif not tested or not np.isfinite(adjustment.test_value[i]):
-            decisions.append("not tested")
-        else:
-            decisions.append("suspect" if failing[i] else "inlier")
-    return decisions
+    """Each GCP's decision: "blunder" (left out), "not tested", "suspect" (fails the test) or "inlier"."""
+    tested = np.isfinite(adjustment.test_value) if tested else np.zeros(len(inliers), bool)
+    decisions = np.where(~inliers, "blunder", np.where(~tested, "not tested",
+                                                       np.where(adjustment.failing, "suspect", "inlier")))
+    return decisions.tolist()
 
 
 def _solve(local_xyz, pixel_xy, rays, camera, hint, options, consensus_pose):
