@@ -34,6 +34,7 @@ bounds at ``GLOBAL_CONFIDENCE``.
 """
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from scipy.special import chdtri, fdtri
@@ -51,9 +52,8 @@ def cofactors(jacobian, pixel_sigma, object_sigma=None):
     """C_i (n, 2, 2) in pixels squared from the projection Jacobian (n, 2, 6) over (camera centre, rotation),
     the per-axis pixel sigma (n,) and the ground sigma (n, 3) or None (control taken as exact)."""
     n = len(jacobian)
-    pixel_sigma = np.broadcast_to(np.asarray(pixel_sigma, dtype=float), (n,))
     cofactor = np.zeros((n, 2, 2))
-    cofactor[:, 0, 0] = cofactor[:, 1, 1] = pixel_sigma**2
+    cofactor[:, 0, 0] = cofactor[:, 1, 1] = np.asarray(pixel_sigma, dtype=float) ** 2
     if object_sigma is not None:
         ground = -jacobian[:, :, :3]  # the pixel moves with the point as against the camera centre
         cofactor += np.einsum("nak,nk,nbk->nab", ground, np.asarray(object_sigma, dtype=float) ** 2, ground)
@@ -72,12 +72,14 @@ def inverse_2x2(matrices):
     return inverse
 
 
+@lru_cache(maxsize=1024)
 def global_bounds(dof, confidence=GLOBAL_CONFIDENCE):
     """(lower, upper) bounds of the variance factor Omega / dof at the two-sided ``confidence``."""
     tail = (1.0 - confidence) / 2.0
     return float(chdtri(dof, 1.0 - tail)) / dof, float(chdtri(dof, tail)) / dof
 
 
+@lru_cache(maxsize=4096)
 def blunder_critical(dof, alpha=BLUNDER_ALPHA):
     """Critical value of F(2, dof) at ``alpha``."""
     return float(fdtri(2, dof, 1.0 - alpha)) if dof > 0 else float("nan")
@@ -133,31 +135,33 @@ def assess(jacobian, residuals_px, cofactor, fitted, object_sigma=None, alpha=BL
     finite = np.all(np.isfinite(residuals_px), axis=1) & np.all(np.isfinite(jacobian), axis=(1, 2))
     weight = inverse_2x2(cofactor)
     use = fitted & finite
-    weighted_jacobian = np.einsum("nab,nbk->nak", weight[use], jacobian[use])
-    normal = np.einsum("nai,naj->ij", jacobian[use], weighted_jacobian)
+    rows = slice(None) if use.all() else use  # the GCPs fitted and finite (most often all of them)
+    weighted_jacobian = np.einsum("nab,nbk->nak", weight[rows], jacobian[rows])
+    normal = np.einsum("nai,naj->ij", jacobian[rows], weighted_jacobian)
     if prior is not None:
         normal = normal + prior[0]
     try:
         covariance = np.linalg.inv(normal)
     except np.linalg.LinAlgError:
         covariance = np.full((unknowns, unknowns), np.inf)
-    residuals = np.where(finite[:, None], residuals_px, 0.0)
-    jacobian = np.where(finite[:, None, None], jacobian, 0.0)
+    all_finite = finite.all()
+    residuals = residuals_px if all_finite else np.where(finite[:, None], residuals_px, 0.0)
+    jacobian = jacobian if all_finite else np.where(finite[:, None, None], jacobian, 0.0)
     projected = np.einsum("nai,ij,nbj->nab", jacobian, covariance, jacobian)
     sign = np.where(fitted, -1.0, 1.0)[:, None, None]
     residual_cofactor = cofactor + sign * projected
     q = np.einsum("na,nab,nb->n", residuals, inverse_2x2(residual_cofactor), residuals)
-    omega = float(np.sum(np.einsum("na,nab,nb->n", residuals[use], weight[use], residuals[use])))
+    omega = float(np.sum(np.einsum("na,nab,nb->n", residuals[rows], weight[rows], residuals[rows])))
     dof = 2 * int(use.sum()) - unknowns
     if prior is not None:
         omega, dof = omega + prior[1], dof + prior[2]
     variance_factor = omega / dof if dof > 0 else float("nan")
     redundancy = np.full(n, np.nan)
-    redundancy[use] = np.einsum("nab,nba->n", residual_cofactor[use], weight[use]) / 2.0
+    redundancy[rows] = np.einsum("nab,nba->n", residual_cofactor[rows], weight[rows]) / 2.0
     # Variance factor without GCP i: Omega - q_i over dof - 2 for a fitted GCP; the fit itself for one left out.
     deleted_dof = np.where(fitted, dof - 2, dof)
     deleted_omega = np.where(fitted, omega - q, omega)
-    floor = (SIGMA_FLOOR_PX**2) * np.mean(weight[:, [0, 1], [0, 1]], axis=1)  # the floor in a-priori units
+    floor = (SIGMA_FLOOR_PX**2) * (weight[:, 0, 0] + weight[:, 1, 1]) / 2.0  # the floor in a-priori units
     with np.errstate(divide="ignore", invalid="ignore"):
         deleted_factor = np.maximum(deleted_omega / deleted_dof, floor)
         test_value = np.where((deleted_dof > 0) & finite, (q / 2.0) / deleted_factor, np.nan)

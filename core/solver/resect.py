@@ -228,8 +228,8 @@ def _validate(object_xyz, pixel_xy, ids, robust):
     ids = [str(i) for i in (ids if ids is not None else range(1, n + 1))]
     if len(ids) != n:
         raise InputError(f"{len(ids)} ids for {n} points.")
-    bad = np.flatnonzero(~(np.all(np.isfinite(object_xyz), axis=1) & np.all(np.isfinite(pixel_xy), axis=1)))
-    if bad.size:
+    if not (np.isfinite(object_xyz).all() and np.isfinite(pixel_xy).all()):
+        bad = np.flatnonzero(~(np.all(np.isfinite(object_xyz), axis=1) & np.all(np.isfinite(pixel_xy), axis=1)))
         raise InputError(
             f"GCP {_names(ids, bad)}: coordinates must be finite numbers (NaN or inf found); "
             "fix or remove these points (a missing height can come from a DEM)."
@@ -308,8 +308,14 @@ class _Candidate:
     stop: str = ""
 
 
-def _candidates_from_starts(local_xyz, pixel_xy, rays, camera, starts, options, pairs):
-    """Inner product from each start, attitude, mirror-root rejection, then refinement of the promising."""
+def _candidates_from_starts(local_xyz, pixel_xy, rays, camera, starts, options, pairs, earlier=None):
+    """Inner product from each start, attitude, mirror-root rejection, then refinement of the promising.
+
+    ``earlier`` is a list of (root, initial cost) that the rounds of starts before this one found, with every
+    point in front (this round's are appended): a root found before is not refined again (its pose is
+    among the candidates already, first, so it wins a tie anyway), and a root is a mirror root by the best
+    initial fit of every round so far."""
+    earlier = [] if earlier is None else earlier
     found = []
     sample = slice(None)
     if len(local_xyz) > INNER_PRODUCT_POINTS:
@@ -319,7 +325,8 @@ def _candidates_from_starts(local_xyz, pixel_xy, rays, camera, starts, options, 
                                    max_iterations=options.max_iterations):
         if not np.all(np.isfinite(solution.position)):
             continue
-        if any(np.linalg.norm(solution.position - other.position) < 1e-3 for other, _, _ in found):
+        roots = [other.position for other, _, _ in found] + [root for root, _ in earlier]
+        if any(np.linalg.norm(solution.position - root) < 1e-3 for root in roots):
             continue  # the same root from another start (the refinement would take both to one pose)
         rotation = closed_form_attitude(solution.position, local_xyz[sample], rays[sample])
         if options.attitude == "collinearity":
@@ -334,7 +341,8 @@ def _candidates_from_starts(local_xyz, pixel_xy, rays, camera, starts, options, 
     if not found:
         return []
     # A mirror root fits the image much worse before refinement; refining it is wasted work.
-    best_initial = min(cost for _, _, cost in found)
+    best_initial = min(cost for _, _, cost in found + [(None, None, cost) for _, cost in earlier])
+    earlier.extend((solution.position, cost) for solution, _, cost in found)
     candidates = []
     for solution, rotation, cost in found:
         if cost > 10 * best_initial + 1e-18:
@@ -371,8 +379,7 @@ def _covariance(fit, adjustment, scale):
         local_covariance = local_covariance * adjustment.variance_factor
         basis = "a posteriori"
     rotation_std = np.sqrt(np.clip(np.diag(local_covariance)[3:], 0.0, None))
-    transform = np.zeros((6, 6))
-    transform[:3, :3] = scale * np.eye(3)
+    transform = np.diag([scale, scale, scale, 0.0, 0.0, 0.0])
     transform[3:, 3:] = opk_jacobian_rad(fit.world_to_camera)
     return transform @ local_covariance @ transform.T, rotation_std, basis
 
@@ -623,12 +630,12 @@ def _solve(local_xyz, pixel_xy, rays, camera, hint, options, consensus_pose):
     upper, lower = _default_starts(local_xyz)
     rounds = [[hint], [upper, lower]] if hint is not None else [[upper], [lower]]
     rounds.append(lambda: _triple_starts(local_xyz, rays) + _fallback_starts(local_xyz))
-    candidates = []
+    candidates, roots = [], []
     for number, starts in enumerate(rounds):
         if number and not _worth_more_starts(candidates, len(local_xyz), camera):
             break
         starts = starts() if callable(starts) else starts
-        candidates += _candidates_from_starts(local_xyz, pixel_xy, rays, camera, starts, options, pairs)
+        candidates += _candidates_from_starts(local_xyz, pixel_xy, rays, camera, starts, options, pairs, roots)
     if consensus_pose is not None:
         # Last, so that an inner-product candidate reaching the same optimum wins the tie and brings its
         # history.
@@ -694,7 +701,7 @@ def _result(fit, chosen, frame, residuals, inliers, threshold, ids, warnings, ad
         solutions = [PoseSolution(position, fit.world_to_camera, opk_deg, float(np.sqrt(np.mean(lengths2))))]
     variance_factor = adjustment.variance_factor
     with np.errstate(invalid="ignore", divide="ignore"):
-        axis_sigma = np.sqrt(np.abs(adjustment.residual_cofactor[:, [0, 1], [0, 1]]) * variance_factor)
+        axis_sigma = np.sqrt(np.abs(adjustment.residual_cofactor.diagonal(axis1=1, axis2=2)) * variance_factor)
         standardised = residuals / axis_sigma
     ground_corrections = adjustment.ground_correction * frame.scale
     return ResectionResult(
@@ -703,7 +710,7 @@ def _result(fit, chosen, frame, residuals, inliers, threshold, ids, warnings, ad
         opk_deg=opk_deg,
         residuals_px=residuals,
         rmse_px=float(np.sqrt(np.mean(lengths2))),
-        sigma0_px=float(np.sqrt(variance_factor) * np.median(pixel_sigma)),
+        sigma0_px=float(np.sqrt(variance_factor) * _median(pixel_sigma)),
         covariance=covariance,
         std=np.sqrt(np.diag(covariance)),
         inliers=inliers,
@@ -731,6 +738,12 @@ def _result(fit, chosen, frame, residuals, inliers, threshold, ids, warnings, ad
         inner_product_converged=bool(chosen.converged),
         inner_product_stop=getattr(chosen, "stop", ""),
     )
+
+
+def _median(values):
+    """The median of (n,) values; the common value itself when all are equal (one pixel sigma for every GCP),
+    without sorting."""
+    return values[0] if np.all(values == values[0]) else np.median(values)
 
 
 def _three_points(local_xyz, pixel_xy, rays, camera, frame, hint, ids, warnings, options, weights):

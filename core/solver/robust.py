@@ -124,7 +124,8 @@ def assess_all(object_xyz, pixel_xy, camera, fit, fitted, weights):
         residuals = pixel_xy - projected
         jacobian = projection_jacobian(camera_xyz, camera, fit.world_to_camera)
     pixel_sigma, object_sigma = weights
-    cofactor = cofactors(np.nan_to_num(jacobian), pixel_sigma, object_sigma)
+    # The Jacobian enters the cofactors only with weighted control (exact control: pixel_sigma^2 I).
+    cofactor = cofactors(jacobian if object_sigma is None else np.nan_to_num(jacobian), pixel_sigma, object_sigma)
     return residuals, assess(jacobian, residuals, cofactor, fitted, object_sigma)
 
 
