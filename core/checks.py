@@ -56,6 +56,8 @@ def close_pairs(values, radius, groups=None):
         first, second = every_pair(len(values))
         offsets = values[first] - values[second]
         near = np.einsum("ij,ij->i", offsets, offsets) <= radius * radius
+        if not near.any():
+            return np.zeros((0, 2), dtype=int)
         return np.column_stack([first[near], second[near]])
     if groups is not None:
         # Each group shifted clear of the others along the first axis: the tree finds no pair across groups

@@ -16,7 +16,7 @@ from ..rotation import best_rotation
 def closed_form_attitude(position, object_xyz, rays):
     """World->camera rotation (x right, y down, z forward) that best turns object vectors into ``rays``."""
     to_points = object_xyz - position
-    to_points = to_points / np.linalg.norm(to_points, axis=-1, keepdims=True)
+    to_points = to_points / np.sqrt(np.einsum("...i,...i->...", to_points, to_points))[..., None]
     return best_rotation(to_points, rays)
 
 

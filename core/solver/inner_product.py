@@ -107,7 +107,7 @@ def solve_position(object_xyz, rays, start, max_iterations=200, tolerance=1e-10,
 def _gauss_newton(position, object_xyz, points_a, points_b, cos_theta, max_iterations, tolerance):
     residual, jacobian = pair_residuals(position, points_a, points_b, cos_theta)
     cost = _sum_of_squares(residual)
-    history = [float(np.mean(np.abs(residual)))]
+    history = [_mean_abs(residual)]
     converged = False
     stop = f"iteration limit ({max_iterations})"
     iterations = 0
@@ -138,7 +138,7 @@ def _gauss_newton(position, object_xyz, points_a, points_b, cos_theta, max_itera
         decrease = (cost - trial_cost) / max(cost, 1e-300)
         position, residual, jacobian, cost = trial, trial_residual, trial_jacobian, trial_cost
         iterations += 1
-        history.append(float(np.mean(np.abs(residual))))
+        history.append(_mean_abs(residual))
         # Stop on a negligible step (converged), or when sum(F^2) no longer falls appreciably (stopped: with
         # noisy rays F cannot reach zero, and the refinement that follows finishes the job).
         if np.sqrt(step @ step) <= tolerance * (1.0 + np.sqrt(position @ position)):
@@ -154,6 +154,11 @@ def _gauss_newton(position, object_xyz, points_a, points_b, cos_theta, max_itera
         converged, stop = True, "F at rounding level"
     return InnerProductSolution(position, history, iterations, bool(converged and np.all(np.isfinite(position))),
                                 stop)
+
+
+def _mean_abs(values):
+    """mean(|values|) of a vector, as a float (the history's entry)."""
+    return float(np.abs(values).sum()) / len(values)
 
 
 def _sum_of_squares(values):

@@ -67,7 +67,7 @@ def _pinhole_jacobian(camera_xyz, camera, world_to_camera):
     d(column)/d(C) = -(fx / z) (R_x - u R_z) (R's rows; the point moves opposite to the camera) and, as the
     point turns by ``delta x p``, d(column)/d(delta) = fx (-u v, 1 + u^2, -v), d(row)/d(delta) =
     fy (-(1 + v^2), u v, u)."""
-    x, y, z = np.moveaxis(camera_xyz, -1, 0)
+    x, y, z = camera_xyz[..., 0], camera_xyz[..., 1], camera_xyz[..., 2]
     u, v = x / z, y / z
     fx, fy = camera.focal_px, camera.focal_y_px
     rows = np.asarray(world_to_camera)[..., None, :, :]  # (..., 1, 3, 3): one rotation for every point
@@ -141,7 +141,7 @@ def refine_pose(object_xyz, pixel_xy, camera, position, world_to_camera, fix_pos
             # residual = observed - projected: the step solves J dp = r
             normal, gradient = normal_equations(jacobian, residual.reshape(-1))
         improved = False
-        diagonal = np.diag(np.diag(normal) + 1e-12)
+        diagonal = np.diag(normal.diagonal() + 1e-12)
         for _ in range(20):
             try:
                 step = np.linalg.solve(normal + damping * diagonal, gradient)

@@ -688,7 +688,7 @@ def _result(fit, chosen, frame, residuals, inliers, threshold, ids, warnings, ad
         # Testing cut the tail of the good residuals: undo the bias low of the variance factor.
         adjustment.variance_factor /= truncation
     covariance, rotation_std, basis = _covariance(fit, adjustment, frame.scale)
-    lengths2 = np.sum(residuals[inliers] ** 2, axis=1)
+    rmse_px = float(np.sqrt(np.mean(np.sum(residuals[inliers] ** 2, axis=1))))
     position = frame.from_local(fit.position)
     opk_deg = world_to_camera_to_opk(fit.world_to_camera)
     pixel_sigma, object_sigma = weights
@@ -698,7 +698,7 @@ def _result(fit, chosen, frame, residuals, inliers, threshold, ids, warnings, ad
             "standard deviations grow as 1 / cos(phi) and say little about the attitude; the rotation angles "
             "about the camera's own axes give its precision.")
     if not solutions:
-        solutions = [PoseSolution(position, fit.world_to_camera, opk_deg, float(np.sqrt(np.mean(lengths2))))]
+        solutions = [PoseSolution(position, fit.world_to_camera, opk_deg, rmse_px)]
     variance_factor = adjustment.variance_factor
     with np.errstate(invalid="ignore", divide="ignore"):
         axis_sigma = np.sqrt(np.abs(adjustment.residual_cofactor.diagonal(axis1=1, axis2=2)) * variance_factor)
@@ -709,7 +709,7 @@ def _result(fit, chosen, frame, residuals, inliers, threshold, ids, warnings, ad
         rotation=fit.world_to_camera,
         opk_deg=opk_deg,
         residuals_px=residuals,
-        rmse_px=float(np.sqrt(np.mean(lengths2))),
+        rmse_px=rmse_px,
         sigma0_px=float(np.sqrt(variance_factor) * _median(pixel_sigma)),
         covariance=covariance,
         std=np.sqrt(np.diag(covariance)),
