@@ -13,6 +13,7 @@ Coordinates here are in any Cartesian frame; ``resect`` calls this in a frame ce
 control, where it is well conditioned.
 """
 
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -126,7 +127,7 @@ def _gauss_newton(position, object_xyz, points_a, points_b, cos_theta, max_itera
             trial = position + step
             trial_residual, trial_jacobian = pair_residuals(trial, points_a, points_b, cos_theta)
             trial_cost = _sum_of_squares(trial_residual)
-            if trial_cost <= cost or not np.isfinite(cost):
+            if trial_cost <= cost or not math.isfinite(cost):
                 break
             step = step / 2
         else:

@@ -103,9 +103,9 @@ def _whitening(full_jacobian, pixel_sigma, object_sigma):
 
 
 def _objective(residual, whitening):
-    if whitening is None:
-        return np.sum(residual**2)
-    return np.sum(np.einsum("nab,nb->na", whitening, residual) ** 2)
+    """The sum of squared (whitened) residuals, as a float; NaN when a point is behind the camera."""
+    whitened = residual if whitening is None else np.einsum("nab,nb->na", whitening, residual)
+    return float(np.einsum("na,na->", whitened, whitened))
 
 
 def refine_pose(object_xyz, pixel_xy, camera, position, world_to_camera, fix_position=False,
@@ -128,7 +128,7 @@ def refine_pose(object_xyz, pixel_xy, camera, position, world_to_camera, fix_pos
     iteration = 0
     whitening = None
     full_jacobian = projection_jacobian(camera_xyz, camera, rotation)
-    cost = np.sum(residual**2)
+    cost = _objective(residual, None)
     for iteration in range(1, max_iterations + 1):
         if weighted:
             # The cofactors move with the pose (the ground sigmas through the viewing geometry).
