@@ -1,6 +1,7 @@
 """Archive scale: orient_batch end to end at 1 000, 10 000 and 100 000 photos against OpenCV, in one run.
 
     bench/.venv/bin/python bench/bench_archive.py [--sizes 1000 10000 100000] [--out bench/results/archive.md]
+    bench/.venv/bin/python bench/bench_archive.py --solve-only --sizes 1000 10000   (the pure solve alone)
 
 For each size a GCP file is generated (deterministically: seed 14) in UTM 33N (an ODM gcp_list.txt, 20 GCPs per
 photo, 1 px noise, one GCP 150 px off in every 20th photo; f = 4000 px, 4000 x 3000, 1000 m up). Then, each in a
@@ -208,6 +209,8 @@ def main():
     parser.add_argument("--trials", type=int, default=200)
     parser.add_argument("--out", default=os.path.join(HERE, "results", "archive.md"))
     parser.add_argument("--child", nargs="+")
+    parser.add_argument("--solve-only", action="store_true",
+                        help="only the pure solve at each size (resect_many against OpenCV), printed as its table")
     args = parser.parse_args()
     if args.child:
         kind, *rest = args.child
@@ -222,6 +225,9 @@ def main():
 
     work = tempfile.mkdtemp(prefix="bench_archive.")
     atexit.register(shutil.rmtree, work, True)
+    if args.solve_only:
+        print("\n".join(_solve_header() + [_solve_row(work, size) for size in sorted(args.sizes)]))
+        return
     started = time.time()
     load = os.getloadavg()
     header = [
@@ -243,13 +249,7 @@ def main():
         "| photos | GCP rows | wall s | photos/s | CPU ms/photo | reading s | peak memory MB | files written | load |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
-    solve_lines = [
-        "", "## The pure solve on the same photos (each photo's GCPs in its local frame, made beforehand)", "",
-        "Wall ms per photo, CPU ms per photo in brackets (the machine's other work takes a share of the wall time).",
-        "",
-        "| photos | resect_many robust ms/photo | resect_many without robust ms/photo | OpenCV SQPNP + LM loop "
-        "ms/photo | photos handed to resect (robust) | why | load |",
-        "|---|---|---|---|---|---|---|"]
+    solve_lines = _solve_header()
     per_size = {}
     for size in sorted(args.sizes):
         gcp_file = os.path.join(work, f"gcp_list_{size}.txt")
@@ -262,16 +262,7 @@ def main():
                          f"{1e3 * e2e['cpu_s'] / size:.2f} | {e2e['read_s']:.1f} | {e2e['peak_rss_mb']:.0f} | "
                          f"{e2e['files']} | {os.getloadavg()[0]:.1f} |")
         shutil.rmtree(out)
-        solve = _run_child("solve", gcp_file)
-        os.unlink(gcp_file)
-        stats = solve["stats_robust"]
-        why = "; ".join(f"{reason}: {count}" for reason, count in stats["resect reasons"].items()) or "-"
-        solve_lines.append(
-            f"| {size} | {1e3 * solve['resect_many_robust_s'] / size:.3f} "
-            f"({1e3 * solve['resect_many_robust_cpu_s'] / size:.3f}) | "
-            f"{1e3 * solve['resect_many_plain_s'] / size:.3f} ({1e3 * solve['resect_many_plain_cpu_s'] / size:.3f}) | "
-            f"{1e3 * solve['opencv_s'] / size:.3f} ({1e3 * solve['opencv_cpu_s'] / size:.3f}) | "
-            f"{stats['resect']} ({100 * stats['resect'] / size:.1f} %) | {why} | {os.getloadavg()[0]:.1f} |")
+        solve_lines.append(_solve_row(work, size, gcp_file))
         sizes = sorted(per_size)
         linearity = []
         if len(sizes) > 1:
@@ -287,6 +278,32 @@ def main():
                + ["", f"Run time of the benchmark so far: {(time.time() - started) / 60:.1f} min."])
     with open(args.out, encoding="utf-8") as stream:
         print(stream.read())
+
+
+def _solve_header():
+    return [
+        "", "## The pure solve on the same photos (each photo's GCPs in its local frame, made beforehand)", "",
+        "Wall ms per photo, CPU ms per photo in brackets (the machine's other work takes a share of the wall time).",
+        "",
+        "| photos | resect_many robust ms/photo | resect_many without robust ms/photo | OpenCV SQPNP + LM loop "
+        "ms/photo | photos handed to resect (robust) | why | load |",
+        "|---|---|---|---|---|---|---|"]
+
+
+def _solve_row(work, size, gcp_file=None):
+    """The pure solve's table row at ``size`` photos (the GCP file made here unless given; removed after)."""
+    if gcp_file is None:
+        gcp_file = os.path.join(work, f"gcp_list_{size}.txt")
+        make_block(gcp_file, size)
+    solve = _run_child("solve", gcp_file)
+    os.unlink(gcp_file)
+    stats = solve["stats_robust"]
+    why = "; ".join(f"{reason}: {count}" for reason, count in stats["resect reasons"].items()) or "-"
+    return (f"| {size} | {1e3 * solve['resect_many_robust_s'] / size:.3f} "
+            f"({1e3 * solve['resect_many_robust_cpu_s'] / size:.3f}) | "
+            f"{1e3 * solve['resect_many_plain_s'] / size:.3f} ({1e3 * solve['resect_many_plain_cpu_s'] / size:.3f}) | "
+            f"{1e3 * solve['opencv_s'] / size:.3f} ({1e3 * solve['opencv_cpu_s'] / size:.3f}) | "
+            f"{stats['resect']} ({100 * stats['resect'] / size:.1f} %) | {why} | {os.getloadavg()[0]:.1f} |")
 
 
 def _per_call_section(trials):
