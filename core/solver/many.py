@@ -12,8 +12,8 @@ A photo whose answer the arrays cannot replicate goes to ``resect`` itself, whol
 answer is resect's: fewer than :data:`~.resect.FEW_POINTS` GCPs or more than
 :data:`~.inner_product.ALL_PAIRS_UP_TO` (resect then tries more starts, or pairs GCPs by a seeded draw), a
 first fit that resect would look at again from more starts (an RMSE above
-:data:`~.resect.ONE_MORE_LOOK_FRACTION` of the image diagonal), a fit failing the global test high (resect
-then tries other models of the GCPs), weights that differ between GCPs or weighted control, a threshold,
+:data:`~.resect.ONE_MORE_LOOK_FRACTION` of the image diagonal), a fit failing the global test far beyond the noise
+(:func:`~.plausibility.worth_diagnosing`: resect then tries other models of the GCPs), weights that differ between GCPs or weighted control, a threshold,
 a hint or the collinearity attitude, a camera to estimate or pose priors (:mod:`.calibrate`), and any stage
 that ends without a pose (the refusal is resect's to word). ``stats`` (a dict) receives how many photos took
 the arrays and how many went to resect, by reason.
@@ -197,11 +197,11 @@ def _solve_chunk(problems, camera, robust, seed, max_iterations):
         warnings = list(problem.warnings)
         result = _conclude(pose, chosen, problem.frame, fit.residuals[k], inliers[k].copy(), None, problem.ids,
                            warnings, assessment.adjustment(k), problem.weights, snooping)
-        if plausibility.suspicious(result):
-            outcome[k] = (None, "a fit failing the global test high (resect tries other models)")
+        if plausibility.worth_diagnosing(result):
+            outcome[k] = (None, "a fit far beyond the noise (resect tries other models)")
             continue
         try:
-            # Not suspicious: the checks need no other solve.
+            # Short of the diagnoses' gate: the checks need no other solve.
             outcome[k] = (plausibility.check(result, problem.object_xyz, problem.pixel_xy, camera, None, robust), None)
         except ResectionError as refusal:
             outcome[k] = (refusal, None)

@@ -1,8 +1,9 @@
 """Checks a pose must pass before it leaves the solver as a success, and the diagnoses that name a cause.
 
 A fit is suspicious when its variance factor is above the global test's bound (the residuals do not fit the
-a-priori sigma). Then two other models of the same GCPs are tried, and the pose is refused when one of them
-explains the data far better: the photo mirrored (rows counted from the bottom; equivalently, GCPs behind
+a-priori sigma). When it is also beyond the test's bound at :data:`DIAGNOSIS_ALPHA` (a misfit that noise
+alone leaves one time in a million), two other models of the same GCPs are tried, and the pose is refused
+when one of them explains the data far better: the photo mirrored (rows counted from the bottom; equivalently, GCPs behind
 the camera, whose pixels a pinhole camera in front of them sees mirrored), and a focal length the GCPs
 themselves prefer (a 1-D search over a scale of the focal length with the pose refined at each step, then
 its standard deviation from the seven-parameter normal equations). Without a cause found, a fit far worse
@@ -15,6 +16,7 @@ from dataclasses import replace
 
 import numpy as np
 from scipy.optimize import minimize_scalar
+from scipy.special import chdtri
 
 from ..errors import ImplausiblePoseError, InputError, ResectionError
 from .refine import projection_jacobian, refine_pose
@@ -29,6 +31,11 @@ BETTER_FIT = 0.25
 FOCAL_RATIO = (0.8, 1.25)
 FOCAL_SIGNIFICANCE = 5.0
 FOCAL_SEARCH = 30.0  # searched from 1/30 to 30 times the given focal length
+# The other models are tried only for a fit failing the global test at this (one-sided) level. The causes they
+# name (a mirrored photo, a focal length far off) leave variance factors in the hundreds and more, far beyond
+# it; at the true noise a fit fails the 5 % test one time in forty, and would otherwise pay a mirrored
+# re-solve and a focal-length search for nothing. Such a fit keeps its warning.
+DIAGNOSIS_ALPHA = 1e-6
 UNUSABLE = 1e300  # the cost of a focal length with no converged pose in front of the camera
 
 
@@ -36,6 +43,14 @@ def suspicious(result):
     """Whether the fit fails the global test high (the residuals are larger than the a-priori sigma allows)."""
     low, high = result.global_bounds
     return bool(np.isfinite(result.variance_factor) and result.variance_factor > high)
+
+
+def worth_diagnosing(result):
+    """Whether the fit fails the global test even at :data:`DIAGNOSIS_ALPHA`: only then may another model of the
+    GCPs (mirrored, another focal length) be the cause."""
+    if not (result.dof > 0 and np.isfinite(result.variance_factor)):
+        return False
+    return bool(result.variance_factor > max(chdtri(result.dof, DIAGNOSIS_ALPHA) / result.dof, result.global_bounds[1]))
 
 
 def misfit_text(result):
@@ -104,11 +119,12 @@ def focal_estimate(local_xyz, pixel_xy, camera, position, rotation, inliers):
 
 def check(result, local_xyz, pixel_xy, camera, solve, robust):
     """Refuse the implausible (raise :class:`ImplausiblePoseError` naming the likely cause) or add the warning a
-    poor fit deserves. ``solve(object_xyz, pixel_xy)`` re-solves with the same settings and no checks;
+    poor fit deserves. ``solve(object_xyz, pixel_xy)`` re-solves with the same settings and no checks (called
+    only when :func:`worth_diagnosing`);
     ``local_xyz`` is in the solver's object frame (as ``result.position``)."""
     n = len(result.inliers)
     flagged = n - result.n_inliers
-    if suspicious(result):
+    if worth_diagnosing(result):
         mirrored = mirrored_fit(local_xyz, pixel_xy, camera, solve)
         if (mirrored is not None and mirrored.sigma0_px <= BETTER_FIT * result.sigma0_px
                 and mirrored.n_inliers >= result.n_inliers):

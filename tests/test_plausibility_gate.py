@@ -1,0 +1,74 @@
+"""The diagnoses of a poor fit (a mirrored re-solve, a focal-length search) run only for a misfit that noise
+cannot explain; a fit failing the 5 % global test at the true noise keeps its warning without them."""
+
+import numpy as np
+import pytest
+from scipy.stats import chi2
+
+from resection.core import resect
+from resection.core.solver import plausibility
+from resection.core.solver.many import resect_many
+from synthetic import aerial_scene
+
+MISFIT_WARNING = "The residuals do not fit the a-priori pixel sigma"
+
+
+def _noise_only_failure():
+    """20 GCPs with 1 px noise, stated as 1 px: seed 19 is one of the fits that fail the 5 % test by chance."""
+    rng = np.random.default_rng(19)
+    camera, _, _, xyz, pixels, _ = aerial_scene(rng, n=20, noise_px=1.0)
+    return camera, xyz, pixels
+
+
+@pytest.fixture
+def diagnoses(monkeypatch):
+    """The diagnoses' calls, recorded (they still run)."""
+    calls = []
+    for name in ("mirrored_fit", "focal_estimate"):
+        original = getattr(plausibility, name)
+
+        def recorded(*args, _name=name, _original=original, **kwargs):
+            calls.append(_name)
+            return _original(*args, **kwargs)
+
+        monkeypatch.setattr(plausibility, name, recorded)
+    return calls
+
+
+def test_the_gate_is_the_global_test_at_one_in_a_million():
+    camera, xyz, pixels = _noise_only_failure()
+    result = resect(xyz, pixels, camera, robust=True)
+    assert result.dof == 34
+    gate = chi2.isf(plausibility.DIAGNOSIS_ALPHA, 34) / 34
+    assert result.global_bounds[1] < result.variance_factor < gate
+    for factor, expected in ((1.0, False), (gate / result.variance_factor * 1.001, True)):
+        result.variance_factor *= factor
+        assert plausibility.worth_diagnosing(result) is expected
+
+
+def test_a_noise_only_failure_is_not_diagnosed_and_keeps_its_warning(diagnoses):
+    camera, xyz, pixels = _noise_only_failure()
+    result = resect(xyz, pixels, camera, robust=True)
+    assert plausibility.suspicious(result) and not plausibility.worth_diagnosing(result)
+    assert result.global_test_passed is False and result.covariance_basis == "a posteriori"
+    assert result.warnings and result.warnings[0].startswith(MISFIT_WARNING)
+    assert diagnoses == []
+    # resect_many keeps the photo in its arrays and gives the same answer, warning included.
+    stats = {}
+    batched = resect_many([xyz], [pixels], camera, robust=True, stats=stats)[0]
+    assert stats["arrays"] == 1 and stats["resect"] == 0
+    assert batched.warnings == result.warnings
+    assert np.max(np.abs(batched.position - result.position)) <= 1e-6 * 1000.0
+
+
+def test_a_misfit_beyond_the_gate_is_diagnosed_and_without_a_cause_keeps_its_pose_and_warning(diagnoses):
+    rng = np.random.default_rng(19)
+    camera, _, _, xyz, pixels, _ = aerial_scene(rng, n=20, noise_px=4.0)  # four times the stated 1 px
+    result = resect(xyz, pixels, camera, robust=False)
+    assert plausibility.worth_diagnosing(result)
+    assert diagnoses == ["mirrored_fit", "focal_estimate"]
+    assert result.warnings[0].startswith(MISFIT_WARNING)
+    stats = {}
+    batched = resect_many([xyz], [pixels], camera, robust=False, stats=stats)[0]
+    assert stats["resect reasons"] == {"a fit far beyond the noise (resect tries other models)": 1}
+    assert batched.warnings == result.warnings
