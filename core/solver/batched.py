@@ -372,23 +372,59 @@ class ConsensusMany:
     valid: np.ndarray  # (P,) False: no sample gave a pose (resect refuses the photo)
 
 
+# Poses x GCPs scored per block of photos: the temporaries stay in cache (a whole chunk's 100 samples x 4 roots
+# x 20 GCPs would not).
+SCORING_BLOCK = 1 << 16
+
+
 def _squared_lengths(object_xyz, pixel_xy, camera, positions, rotations):
-    """Squared reprojection error lengths (P, K, n) of K poses per photo; inf behind the camera. The camera
-    frame's coordinates come as R X - R C per component, without the (P, K, n, 3) differences."""
+    """Squared reprojection error lengths (P, K, n) of K poses per photo; inf behind the camera (and for a
+    pose of NaN). The camera frame's coordinates come as R X - R C per component, without the (P, K, n, 3)
+    differences; photos go in blocks of about :data:`SCORING_BLOCK` values, each value computed alike."""
+    count, poses = positions.shape[:2]
+    n = object_xyz.shape[1]
+    out = np.empty((count, poses, n))
+    step = max(1, SCORING_BLOCK // max(poses * n, 1))
+    for start in range(0, count, step):
+        rows = slice(start, start + step)
+        out[rows] = _block_squared_lengths(object_xyz[rows], pixel_xy[rows], camera, positions[rows],
+                                           rotations[rows])
+    return out
+
+
+def _block_squared_lengths(object_xyz, pixel_xy, camera, positions, rotations):
     offsets = np.einsum("pkij,pkj->pki", rotations, positions)
-    x, y, z = (rotations[..., i, 0, None] * object_xyz[:, None, :, 0]
-               + rotations[..., i, 1, None] * object_xyz[:, None, :, 1]
-               + rotations[..., i, 2, None] * object_xyz[:, None, :, 2] - offsets[..., i, None] for i in range(3))
+    coordinates = [object_xyz[:, None, :, j] for j in range(3)]
+    components = []
+    for i in range(3):
+        value = rotations[..., i, 0, None] * coordinates[0]
+        term = rotations[..., i, 1, None] * coordinates[1]
+        value += term
+        np.multiply(rotations[..., i, 2, None], coordinates[2], out=term)
+        value += term
+        value -= offsets[..., i, None]
+        components.append(value)
+    x, y, z = components
     if camera.has_distortion:
         projected = camera.project(np.stack([x, y, z], axis=-1))
         lengths2 = np.sum((pixel_xy[:, None] - projected) ** 2, axis=-1)
     else:
         with np.errstate(divide="ignore", invalid="ignore"):
             inverse_z = np.where(z > 0, 1.0 / z, np.nan)
-        du = pixel_xy[:, None, :, 0] - (camera.focal_px * x * inverse_z + camera.cx)
-        dv = pixel_xy[:, None, :, 1] - (camera.focal_y_px * y * inverse_z + camera.cy)
-        lengths2 = du * du + dv * dv
-    return np.where(np.isfinite(lengths2), lengths2, np.inf)
+        # pixel - (f x / z + c), in that order of operations, in place.
+        x *= camera.focal_px
+        x *= inverse_z
+        x += camera.cx
+        du = np.subtract(pixel_xy[:, None, :, 0], x, out=x)
+        y *= camera.focal_y_px
+        y *= inverse_z
+        y += camera.cy
+        dv = np.subtract(pixel_xy[:, None, :, 1], y, out=y)
+        du *= du
+        dv *= dv
+        lengths2 = np.add(du, dv, out=du)
+    lengths2[~np.isfinite(lengths2)] = np.inf
+    return lengths2
 
 
 def consensus_many(object_xyz, pixel_xy, rays, camera, seed=0, samples=MAX_SAMPLES):
@@ -402,20 +438,17 @@ def consensus_many(object_xyz, pixel_xy, rays, camera, seed=0, samples=MAX_SAMPL
     rotations = rotations.reshape(count, -1, 3, 3)
     keep = np.all(np.isfinite(positions), axis=2)
     valid = keep.any(axis=1)
-    # Only the poses the samples gave (about half of the four roots' places), scored photo by photo.
-    photo_of, pose_of = np.nonzero(keep)
-    lengths2 = _squared_lengths(object_xyz[photo_of], pixel_xy[photo_of], camera,
-                                positions[photo_of, pose_of][:, None], rotations[photo_of, pose_of][:, None])[:, 0]
+    # Every pose place scored, in its photo's arrays (a place without a pose scores inf and is not chosen).
+    with np.errstate(invalid="ignore"):
+        lengths2 = _squared_lengths(object_xyz, pixel_xy, camera, positions, rotations)
     rank = min(n - 1, max(3, int(np.ceil(SCORE_QUANTILE * n)) - 1))
-    score = np.partition(lengths2, rank, axis=1)[:, rank]
-    # resect's argmin over the kept poses in order: the least score, the first on ties (an inf score too).
-    order = np.lexsort((pose_of, score, photo_of))
-    first = order[np.flatnonzero(np.r_[True, np.diff(photo_of[order]) != 0])]
-    best = np.zeros(count, int)
-    best_score = np.full(count, np.inf)
-    best[photo_of[first]] = pose_of[first]
-    best_score[photo_of[first]] = score[first]
+    score = np.where(keep, np.partition(lengths2, rank, axis=2)[..., rank], np.inf)
+    # resect's argmin over the kept poses in order: the least score, the first on ties; the first kept pose
+    # when all score inf.
+    best = np.argmin(score, axis=1)
     photos = np.arange(count)
+    best_score = score[photos, best]
+    best = np.where(np.isfinite(best_score), best, np.argmax(keep, axis=1))
     position, rotation = positions[photos, best], rotations[photos, best]
     position = np.where(valid[:, None], position, 0.0)
     rotation = np.where(valid[:, None, None], rotation, np.eye(3))
