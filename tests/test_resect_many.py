@@ -114,3 +114,48 @@ def test_resect_many_hands_cameras_to_estimate_and_priors_to_resect():
     with pytest.raises(ResectionError) as refusal:
         resect(xyz[0], pixels[0], unknown, robust=True)
     assert all(type(r) is type(refusal.value) and str(r) == str(refusal.value) for r in results)
+
+
+@pytest.mark.parametrize("robust", [True, False], ids=["robust", "plain"])
+def test_resect_many_checks_over_the_chunk_refuse_and_warn_as_resect_does(robust):
+    """Photos of one GCP count checked together: each that fails a check gets resect's refusal or warning,
+    and the photos around it are solved in the arrays."""
+    rng = np.random.default_rng(21)
+    camera, _, _, xyz, pixels, _ = aerial_scene(rng, n=12)
+    cases = {"good": (xyz, pixels, 1.0)}
+    twice = xyz.copy(), pixels.copy()
+    twice[0][5], twice[1][5] = twice[0][2], twice[1][2]  # one GCP listed twice
+    cases["same point twice"] = (*twice, 1.0)
+    ground = xyz.copy()
+    ground[7] = ground[3]  # one ground point at two pixels
+    cases["one ground point, two pixels"] = (ground, pixels, 1.0)
+    pixel = pixels.copy()
+    pixel[9] = pixel[1] + 1e-7  # two ground points on one pixel
+    cases["two ground points, one pixel"] = (xyz, pixel, 1.0)
+    cases["one point"] = (np.repeat(xyz[:1], 12, axis=0), pixels, 1.0)
+    line = np.column_stack([np.linspace(0.0, 100.0, 12), np.linspace(0.0, 50.0, 12), np.zeros(12)])
+    cases["collinear"] = (line, pixels, 1.0)
+    # The camera in the plane of planar control: every ray in one plane.
+    side = np.column_stack([rng.uniform(-50, 50, 12), np.full(12, 100.0), rng.uniform(0, 10, 12)])
+    side_pixels = np.column_stack([2000.0 + side[:, 0] / side[:, 1] * 4000.0, np.full(12, 1500.0)])
+    cases["rays in a plane"] = (np.column_stack([side[:, 0], side[:, 2], side[:, 1]]), side_pixels, 1.0)
+    cases["infinite"] = (xyz, np.where(np.arange(12)[:, None] == 4, np.inf, pixels), 1.0)
+    cases["zero sigma"] = (xyz, pixels, 0.0)
+    names = list(cases) + ["good again"]
+    cases["good again"] = (xyz, pixels + 0.25, 1.0)
+    stats = {}
+    batched = resect_many([cases[k][0] for k in names], [cases[k][1] for k in names], camera, robust=robust,
+                          pixel_sigma_px=[cases[k][2] for k in names], stats=stats)
+    refused = 0
+    for name, answer in zip(names, batched):
+        points, pixel_xy, sigma = cases[name]
+        try:
+            single = resect(points, pixel_xy, camera, robust=robust, pixel_sigma_px=sigma)
+        except ResectionError as error:
+            single = error
+            refused += 1
+        _same(single, answer, 100.0)
+    assert refused >= 6 and stats["refused by the checks"] == refused
+    assert stats["arrays"] == len(names) - refused, stats
+    if robust:  # the coincidences are warned of, and robust estimation decides
+        assert any("Robust estimation decides which" in w for w in batched[2].warnings)

@@ -23,6 +23,7 @@ from collections import Counter
 
 import numpy as np
 
+from ..checks import IDENTICAL_OBJECT_FRACTION, IDENTICAL_PIXEL_PX
 from ..errors import ResectionError
 from . import plausibility
 from .batched import (
@@ -44,6 +45,7 @@ from .resect import (
     ONE_MORE_LOOK_FRACTION,
     START_DISTANCE,
     _Candidate,
+    _ControlFrame,
     _conclude,
     _prepare,
     resect,
@@ -89,51 +91,157 @@ def resect_many(object_xyz_list, pixel_xy_list, cameras, robust=False, ids_list=
         except ResectionError as error:
             results[k] = error
 
-    groups = {}
-    for k in range(count):
-        if not defaults:
-            by_resect(k, "options beyond the defaults")
-            continue
-        if not cameras[k].has_focal:
-            by_resect(k, "a camera without a focal length")
-            continue
+    def prepare(k):
+        """Photo ``k`` checked and framed alone (resect's own _prepare): its refusal, resect, or a problem."""
         try:
             problem = _prepare(object_xyz_list[k], pixel_xy_list[k], cameras[k], robust, None, None, ids_list[k],
                                "closed-form", None, max_iterations, sigmas[k], None)
         except ResectionError as error:
             results[k] = error
             reasons["refused by the checks"] += 1
-            continue
+            return
         n = len(problem.object_xyz)
         if not problem.uniform:
             by_resect(k, "weights that differ between GCPs")
         elif n < FEW_POINTS or n > ALL_PAIRS_UP_TO:
             by_resect(k, f"fewer than {FEW_POINTS} or more than {ALL_PAIRS_UP_TO} GCPs")
         else:
-            groups.setdefault((n, cameras[k]), []).append((k, problem))
-    for (n, camera), members in groups.items():
+            prepared.setdefault((n, cameras[k]), []).append((k, problem))
+
+    def solve(batch, members):
+        for k, (result, reason) in zip(members, _solve_chunk(batch, cameras[members[0]], robust, seed, max_iterations)):
+            if reason is not None:
+                by_resect(k, reason)
+            else:
+                results[k] = result
+                reasons["arrays"] += 1
+
+    screened, prepared = {}, {}
+    screening = isinstance(max_iterations, (int, np.integer)) and max_iterations >= 1
+    for k in range(count):
+        if not defaults:
+            by_resect(k, "options beyond the defaults")
+        elif not cameras[k].has_focal:
+            by_resect(k, "a camera without a focal length")
+        else:
+            arrays = _screenable(object_xyz_list[k], pixel_xy_list[k], ids_list[k], sigmas[k]) if screening else None
+            if arrays is None:
+                prepare(k)
+            else:
+                screened.setdefault((len(arrays[0]), cameras[k]), []).append((k, arrays))
+    for (n, camera), members in screened.items():
         for start in range(0, len(members), CHUNK_PHOTOS):
             chunk = members[start:start + CHUNK_PHOTOS]
-            outcome = _solve_chunk([p for _, p in chunk], camera, robust, seed, max_iterations)
-            for (k, _), (result, reason) in zip(chunk, outcome):
-                if reason is not None:
-                    by_resect(k, reason)
-                else:
-                    results[k] = result
-                    reasons["arrays"] += 1
+            batch = _Batch.screened([m[1] for m in chunk], [ids_list[k] for k, _ in chunk], camera)
+            for k, _ in (chunk[i] for i in np.flatnonzero(~batch.clear)):
+                prepare(k)
+            if batch.clear.any():
+                solve(batch.take(batch.clear), [k for (k, _), clear in zip(chunk, batch.clear) if clear])
+    for members in prepared.values():
+        for start in range(0, len(members), CHUNK_PHOTOS):
+            chunk = members[start:start + CHUNK_PHOTOS]
+            solve(_Batch.of_problems([p for _, p in chunk]), [k for k, _ in chunk])
     stats.update({"photos": count, "arrays": reasons.pop("arrays", 0),
                   "refused by the checks": reasons.pop("refused by the checks", 0),
                   "resect": sum(reasons.values()), "resect reasons": dict(reasons)})
     return results
 
 
-def _solve_chunk(problems, camera, robust, seed, max_iterations):
-    """(result or refusal, None) per photo, or (None, reason) for the photos resect must solve itself."""
-    count = len(problems)
-    local = np.stack([p.local_xyz for p in problems])
-    pixels = np.stack([p.pixel_xy for p in problems])
-    rays = np.stack([p.rays for p in problems])
-    sigma = np.array([p.weights[0][0] for p in problems])
+def _screenable(object_xyz, pixel_xy, ids, pixel_sigma_px):
+    """(object_xyz, pixel_xy, sigma) as float arrays when the photo's shapes suit the arrays' checks (n GCPs
+    within the arrays' range, one pixel sigma, ids matching), else None (the photo is checked alone)."""
+    try:
+        object_xyz = np.asarray(object_xyz, dtype=float)
+        pixel_xy = np.asarray(pixel_xy, dtype=float)
+        sigma = np.asarray(pixel_sigma_px, dtype=float)
+    except (TypeError, ValueError):
+        return None
+    n = len(object_xyz) if object_xyz.ndim == 2 else 0
+    if (object_xyz.shape != (n, 3) or pixel_xy.shape != (n, 2) or not FEW_POINTS <= n <= ALL_PAIRS_UP_TO
+            or sigma.ndim != 0 or (ids is not None and len(ids) != n)):
+        return None
+    return object_xyz, pixel_xy, float(sigma)
+
+
+class _Frame(_ControlFrame):
+    """A control frame whose centroid and scale were computed with the chunk's (as _ControlFrame computes them)."""
+
+    def __init__(self, centroid, scale):
+        self.centroid, self.scale = centroid, scale
+
+
+class _Batch:
+    """One chunk's photos as the arrays take them: (P, n, ...) GCPs as given, in each photo's centred and scaled
+    frame, and their rays; per photo its pixel sigma, frame, ids, warnings and weights."""
+
+    def __init__(self, object_xyz, pixel_xy, local_xyz, rays, sigma, frames, ids, warnings, clear=None):
+        self.object_xyz, self.pixel_xy, self.local_xyz, self.rays, self.sigma = object_xyz, pixel_xy, local_xyz, rays, sigma
+        self.frames, self.ids, self.warnings = frames, ids, warnings
+        self.clear = np.ones(len(sigma), bool) if clear is None else clear
+
+    @property
+    def weights(self):
+        n = self.local_xyz.shape[1]
+        return [(np.full(n, s), None) for s in self.sigma]
+
+    @classmethod
+    def of_problems(cls, problems):
+        return cls(np.stack([p.object_xyz for p in problems]), np.stack([p.pixel_xy for p in problems]),
+                   np.stack([p.local_xyz for p in problems]), np.stack([p.rays for p in problems]),
+                   np.array([p.weights[0][0] for p in problems]), [p.frame for p in problems],
+                   [p.ids for p in problems], [p.warnings for p in problems])
+
+    @classmethod
+    def screened(cls, arrays, ids, camera):
+        """resect's checks of photos with equal GCP counts as array tests, and their frames. ``clear`` marks the
+        photos that pass every test with a margin; the others are left for _prepare alone, which refuses them
+        or words their warnings as resect does (the margins only send more photos there)."""
+        object_xyz = np.stack([a[0] for a in arrays])
+        pixel_xy = np.stack([a[1] for a in arrays])
+        sigma = np.array([a[2] for a in arrays])
+        count, n = object_xyz.shape[:2]
+        margin = 1.01
+        with np.errstate(invalid="ignore", over="ignore"):
+            clear = (np.all(np.isfinite(object_xyz), axis=(1, 2)) & np.all(np.isfinite(pixel_xy), axis=(1, 2))
+                     & np.isfinite(sigma) & (sigma > 0))
+            size = np.maximum(1.0, np.max(np.abs(object_xyz), axis=(1, 2)))
+            spread = np.max(np.abs(object_xyz - object_xyz[:, :1]), axis=(1, 2))
+            clear &= spread > margin * IDENTICAL_OBJECT_FRACTION * size
+            # No two GCPs on one ground point or one pixel (resect refuses or, robust, warns).
+            first, second = np.triu_indices(n, k=1)
+            ground = np.sqrt(np.sum((object_xyz[:, first] - object_xyz[:, second]) ** 2, axis=2))
+            image = np.sqrt(np.sum((pixel_xy[:, first] - pixel_xy[:, second]) ** 2, axis=2))
+            clear &= np.all(ground > margin * IDENTICAL_OBJECT_FRACTION * size[:, None], axis=1)
+            clear &= np.all(image > margin * IDENTICAL_PIXEL_PX, axis=1)
+        object_xyz = np.where(clear[:, None, None], object_xyz, 0.0)
+        pixel_xy = np.where(clear[:, None, None], pixel_xy, camera.cx)
+        # Centred and scaled as _ControlFrame does it (the same values: the same reductions, photo by photo).
+        centroid = object_xyz.mean(axis=1)
+        centred = object_xyz - centroid[:, None]
+        scale = np.sqrt(np.mean(np.sum(centred ** 2, axis=2), axis=1))
+        singular = np.linalg.svd(centred, compute_uv=False)
+        clear &= singular[:, 1] > margin * 1e-9 * np.maximum(singular[:, 0], 1e-300)  # not on one line
+        scale = np.where(clear, scale, 1.0)
+        local_xyz = centred / scale[:, None, None]
+        rays = camera.pixel_to_ray(pixel_xy.reshape(-1, 2)).reshape(count, n, 3)
+        singular = np.linalg.svd(rays, compute_uv=False)
+        clear &= singular[:, 2] > margin * 1e-6 * singular[:, 0]  # rays not in one plane
+        frames = [_Frame(centroid[k], float(scale[k])) for k in range(count)]
+        names = [[str(i) for i in (given if given is not None else range(1, n + 1))] for given in ids]
+        return cls(object_xyz, pixel_xy, local_xyz, rays, sigma, frames, names, [[] for _ in range(count)], clear)
+
+    def take(self, rows):
+        picked = np.flatnonzero(rows)
+        return _Batch(self.object_xyz[picked], self.pixel_xy[picked], self.local_xyz[picked], self.rays[picked],
+                      self.sigma[picked], [self.frames[k] for k in picked], [self.ids[k] for k in picked],
+                      [self.warnings[k] for k in picked])
+
+
+def _solve_chunk(batch, camera, robust, seed, max_iterations):
+    """(result or refusal, None) per photo of the :class:`_Batch`, or (None, reason) for the photos resect must
+    solve itself."""
+    local, pixels, rays, sigma = batch.local_xyz, batch.pixel_xy, batch.rays, batch.sigma
+    count = len(sigma)
     n = local.shape[1]
     outcome = [None] * count
     alive = np.ones(count, bool)
@@ -188,21 +296,22 @@ def _solve_chunk(problems, camera, robust, seed, max_iterations):
     else:
         assessment = assess_many(fit.jacobians, fit.residuals, sigma, inliers)
 
+    weights = batch.weights
     for k in np.flatnonzero(alive):
-        problem = problems[k]
         pose = PoseFit(fit.positions[k], fit.rotations[k], fit.residuals[k], None, int(fit.iterations[k]),
                        bool(fit.converged[k]), fit.camera_xyz[k], fit.jacobians[k])
         chosen = (_Candidate(None, inner.histories[k], int(inner.iterations[k]), bool(inner.converged[k]),
                              inner.stops[k]) if chosen_first[k] else _Candidate(None, [], 0, True))
-        warnings = list(problem.warnings)
-        result = _conclude(pose, chosen, problem.frame, fit.residuals[k], inliers[k].copy(), None, problem.ids,
-                           warnings, assessment.adjustment(k), problem.weights, snooping)
+        warnings = list(batch.warnings[k])
+        result = _conclude(pose, chosen, batch.frames[k], fit.residuals[k], inliers[k].copy(), None, batch.ids[k],
+                           warnings, assessment.adjustment(k), weights[k], snooping)
         if plausibility.worth_diagnosing(result):
             outcome[k] = (None, "a fit far beyond the noise (resect tries other models)")
             continue
         try:
             # Short of the diagnoses' gate: the checks need no other solve.
-            outcome[k] = (plausibility.check(result, problem.object_xyz, problem.pixel_xy, camera, None, robust), None)
+            outcome[k] = (plausibility.check(result, batch.object_xyz[k], batch.pixel_xy[k], camera, None, robust),
+                          None)
         except ResectionError as refusal:
             outcome[k] = (refusal, None)
     return outcome
