@@ -211,7 +211,7 @@ def in_front_many(camera_xyz, mask, depth):
 
 def refine_many(object_xyz, pixel_xy, mask, camera, positions, rotations, max_iterations=100, tolerance=1e-10):
     """:func:`.refine.refine_pose` with equal weights for P photos at once, each on its masked GCPs."""
-    count = len(positions)
+    count, n = mask.shape
     position = np.array(positions, dtype=float)
     rotation = np.array(rotations, dtype=float)
     projected, camera_xyz = project_many(object_xyz, camera, position, rotation)
@@ -234,7 +234,9 @@ def refine_many(object_xyz, pixel_xy, mask, camera, positions, rotations, max_it
         diagonal = np.diagonal(normal, axis1=1, axis2=2) + 1e-12
         trying = np.ones(len(rows), bool)
         step = np.zeros((len(rows), 6))
-        trial = {}
+        trial_position, trial_rotation = np.empty((len(rows), 3)), np.empty((len(rows), 3, 3))
+        trial_camera_xyz, trial_residual = np.empty((len(rows), n, 3)), np.empty((len(rows), n, 2))
+        trial_cost = np.empty(len(rows))
         for _ in range(20):
             try_rows = np.flatnonzero(trying)
             if not try_rows.size:
@@ -251,10 +253,11 @@ def refine_many(object_xyz, pixel_xy, mask, camera, positions, rotations, max_it
             masked_k = _masked(residual_k, mask[photos])
             cost_k = np.einsum("pni,pni->p", masked_k, masked_k)
             accept = solved & np.isfinite(cost_k) & (cost_k <= cost[photos])
-            for local, k in zip(try_rows[accept], np.flatnonzero(accept)):
-                step[local] = step_k[k]
-                trial[local] = (position_k[k], rotation_k[k], camera_xyz_k[k], residual_k[k], cost_k[k])
-            trying[try_rows[accept]] = False
+            taken = try_rows[accept]
+            step[taken], trial_position[taken], trial_rotation[taken] = step_k[accept], position_k[accept], rotation_k[accept]
+            trial_camera_xyz[taken], trial_residual[taken] = camera_xyz_k[accept], residual_k[accept]
+            trial_cost[taken] = cost_k[accept]
+            trying[taken] = False
             damping[photos[~accept]] *= 10
         stuck = rows[trying]
         converged[stuck] = np.isfinite(cost[stuck])
@@ -263,12 +266,10 @@ def refine_many(object_xyz, pixel_xy, mask, camera, positions, rotations, max_it
         if not moved_local.size:
             continue
         photos = rows[moved_local]
-        new_cost = np.array([trial[k][4] for k in moved_local])
+        new_cost = trial_cost[moved_local]
         relative_decrease = (cost[photos] - new_cost) / np.maximum(cost[photos], 1e-300)
-        position[photos] = [trial[k][0] for k in moved_local]
-        rotation[photos] = [trial[k][1] for k in moved_local]
-        camera_xyz[photos] = [trial[k][2] for k in moved_local]
-        residual[photos] = [trial[k][3] for k in moved_local]
+        position[photos], rotation[photos] = trial_position[moved_local], trial_rotation[moved_local]
+        camera_xyz[photos], residual[photos] = trial_camera_xyz[moved_local], trial_residual[moved_local]
         cost[photos] = new_cost
         jacobian[photos] = projection_jacobian(camera_xyz[photos], camera, rotation[photos])
         damping[photos] = np.maximum(damping[photos] / 10, 1e-12)
