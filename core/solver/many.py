@@ -2,21 +2,23 @@
 
 Photos are grouped by their number of GCPs and their camera; each group goes through the solver's stages
 as arrays over its photos (:mod:`.batched`), in chunks of :data:`CHUNK_PHOTOS`. The stages are resect's own
-default path: the checks and the centred frame (:func:`~.resect._prepare`, photo by photo: the refusals are
-resect's), with ``robust`` the consensus over the same seeded three-point samples, the inner product from
-the start above the control plane, the closed-form attitude, the refinement, the consensus pose's
-refinement as the second candidate, data snooping, the statistics and the plausibility checks of a fit
-that passes the global test.
+default path: the checks and the centred frame (as array tests over the chunk; a photo failing one is
+checked alone by :func:`~.resect._prepare`, so that its refusal or warning is resect's), with ``robust``
+the consensus over the same seeded three-point samples, the inner product from the start above the control
+plane, the closed-form attitude, the refinement, the consensus pose's refinement as the second candidate,
+data snooping, the statistics and the plausibility checks (a fit failing the global test short of
+:func:`~.plausibility.worth_diagnosing` gets its warning here).
 
 A photo whose answer the arrays cannot replicate goes to ``resect`` itself, whole, so that every photo's
 answer is resect's: fewer than :data:`~.resect.FEW_POINTS` GCPs or more than
 :data:`~.inner_product.ALL_PAIRS_UP_TO` (resect then tries more starts, or pairs GCPs by a seeded draw), a
 first fit that resect would look at again from more starts (an RMSE above
-:data:`~.resect.ONE_MORE_LOOK_FRACTION` of the image diagonal), a fit failing the global test far beyond the noise
-(:func:`~.plausibility.worth_diagnosing`: resect then tries other models of the GCPs), weights that differ between GCPs or weighted control, a threshold,
-a hint or the collinearity attitude, a camera to estimate or pose priors (:mod:`.calibrate`), and any stage
-that ends without a pose (the refusal is resect's to word). ``stats`` (a dict) receives how many photos took
-the arrays and how many went to resect, by reason.
+:data:`~.resect.ONE_MORE_LOOK_FRACTION` of the image diagonal), a fit failing the global test far beyond
+the noise (:func:`~.plausibility.worth_diagnosing`: resect then tries other models of the GCPs), weights
+that differ between GCPs or weighted control, a threshold, a hint or the collinearity attitude, a camera to
+estimate or pose priors (:mod:`.calibrate`), and any stage that ends without a pose (the refusal is
+resect's to word). ``stats`` (a dict) receives how many photos took the arrays and how many went to resect,
+by reason.
 """
 
 from collections import Counter
