@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.stats import chi2
 
-from resection.core import resect
+from resection.core import ImplausiblePoseError, resect
 from resection.core.solver import plausibility
 from resection.core.solver.many import resect_many
 from synthetic import aerial_scene
@@ -41,9 +41,9 @@ def test_the_gate_is_the_global_test_at_one_in_a_million():
     assert result.dof == 34
     gate = chi2.isf(plausibility.DIAGNOSIS_ALPHA, 34) / 34
     assert result.global_bounds[1] < result.variance_factor < gate
-    for factor, expected in ((1.0, False), (gate / result.variance_factor * 1.001, True)):
-        result.variance_factor *= factor
-        assert plausibility.worth_diagnosing(result) is expected
+    assert not plausibility.worth_diagnosing(result)
+    result.variance_factor = 10.0 * gate  # a misfit spread over every GCP
+    assert plausibility.worth_diagnosing(result)
 
 
 def test_a_noise_only_failure_is_not_diagnosed_and_keeps_its_warning(diagnoses):
@@ -72,3 +72,22 @@ def test_a_misfit_beyond_the_gate_is_diagnosed_and_without_a_cause_keeps_its_pos
     batched = resect_many([xyz], [pixels], camera, robust=False, stats=stats)[0]
     assert stats["resect reasons"] == {"a fit far beyond the noise (resect tries other models)": 1}
     assert batched.warnings == result.warnings
+
+
+def test_a_misfit_carried_by_one_gcp_is_not_diagnosed(diagnoses):
+    """Without robust estimation one 150 px blunder fails the global test far beyond the noise, but the other
+    GCPs fit the camera at the noise: no other model of the photo can be the cause."""
+    rng = np.random.default_rng(19)
+    camera, _, _, xyz, pixels, _ = aerial_scene(rng, n=20, noise_px=1.0)
+    pixels[6] += (150.0, -40.0)
+    result = resect(xyz, pixels, camera, robust=False)
+    assert result.variance_factor > 10 * chi2.isf(plausibility.DIAGNOSIS_ALPHA, 34) / 34
+    assert not plausibility.worth_diagnosing(result)
+    assert diagnoses == []
+    assert result.warnings[0].startswith(MISFIT_WARNING)
+    assert result.decisions[6] == "suspect" and result.decisions.count("suspect") == 1
+    # The same GCPs with the rows counted from the bottom: every GCP misfits, and the diagnoses run.
+    mirrored = np.column_stack([pixels[:, 0], camera.height - pixels[:, 1]])
+    with pytest.raises(ImplausiblePoseError):
+        resect(xyz, mirrored, camera, robust=False)
+    assert diagnoses[:2] == ["mirrored_fit", "focal_estimate"]

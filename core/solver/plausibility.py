@@ -2,7 +2,7 @@
 
 A fit is suspicious when its variance factor is above the global test's bound (the residuals do not fit the
 a-priori sigma). When it is also beyond the test's bound at :data:`DIAGNOSIS_ALPHA` (a misfit that noise
-alone leaves one time in a million), two other models of the same GCPs are tried, and the pose is refused
+alone leaves one time in a million), even without its worst GCP, two other models of the same GCPs are tried, and the pose is refused
 when one of them explains the data far better: the photo mirrored (rows counted from the bottom; equivalently, GCPs behind
 the camera, whose pixels a pinhole camera in front of them sees mirrored), and a focal length the GCPs
 themselves prefer (a 1-D search over a scale of the focal length with the pose refined at each step, then
@@ -46,11 +46,27 @@ def suspicious(result):
 
 
 def worth_diagnosing(result):
-    """Whether the fit fails the global test even at :data:`DIAGNOSIS_ALPHA`: only then may another model of the
-    GCPs (mirrored, another focal length) be the cause."""
+    """Whether another model of the photo (mirrored, another focal length) may be the cause of the misfit: the
+    fit fails the global test even at :data:`DIAGNOSIS_ALPHA`, and still does without its worst GCP. (When one
+    GCP carries the misfit, a blunder kept, the others fit the camera model at the noise: no other model of
+    the whole photo could fit them better.)"""
     if not (result.dof > 0 and np.isfinite(result.variance_factor)):
         return False
-    return bool(result.variance_factor > max(chdtri(result.dof, DIAGNOSIS_ALPHA) / result.dof, result.global_bounds[1]))
+    if result.variance_factor <= _diagnosis_bound(result.dof, result.global_bounds[1]):
+        return False
+    tests = np.asarray(result.test_values, dtype=float)[np.asarray(result.inliers, dtype=bool)]
+    tests = tests[np.isfinite(tests)]
+    remaining = result.dof - 2
+    if not (tests.size and remaining > 0):
+        return True
+    # The variance factor without GCP i from its test value F_i = (q_i / 2) / ((Omega - q_i) / (dof - 2)):
+    # Omega / (dof - 2 + 2 F_i), least for the largest F_i.
+    without_worst = result.variance_factor * result.dof / (remaining + 2.0 * float(np.max(tests)))
+    return bool(without_worst > _diagnosis_bound(remaining, 0.0))
+
+
+def _diagnosis_bound(dof, global_bound):
+    return max(float(chdtri(dof, DIAGNOSIS_ALPHA)) / dof, global_bound)
 
 
 def misfit_text(result):
