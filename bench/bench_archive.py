@@ -286,8 +286,8 @@ def _solve_header():
         "Wall ms per photo, CPU ms per photo in brackets (the machine's other work takes a share of the wall time).",
         "",
         "| photos | resect_many robust ms/photo | resect_many without robust ms/photo | OpenCV SQPNP + LM loop "
-        "ms/photo | photos handed to resect (robust) | why | load |",
-        "|---|---|---|---|---|---|---|"]
+        "ms/photo | photos handed to resect, robust | why | without robust | why | load |",
+        "|---|---|---|---|---|---|---|---|---|"]
 
 
 def _solve_row(work, size, gcp_file=None):
@@ -297,13 +297,16 @@ def _solve_row(work, size, gcp_file=None):
         make_block(gcp_file, size)
     solve = _run_child("solve", gcp_file)
     os.unlink(gcp_file)
-    stats = solve["stats_robust"]
-    why = "; ".join(f"{reason}: {count}" for reason, count in stats["resect reasons"].items()) or "-"
+    handed = []
+    for kind in ("robust", "plain"):
+        stats = solve[f"stats_{kind}"]
+        why = "; ".join(f"{reason}: {count}" for reason, count in stats["resect reasons"].items()) or "-"
+        handed.append(f"{stats['resect']} ({100 * stats['resect'] / size:.1f} %) | {why}")
     return (f"| {size} | {1e3 * solve['resect_many_robust_s'] / size:.3f} "
             f"({1e3 * solve['resect_many_robust_cpu_s'] / size:.3f}) | "
             f"{1e3 * solve['resect_many_plain_s'] / size:.3f} ({1e3 * solve['resect_many_plain_cpu_s'] / size:.3f}) | "
             f"{1e3 * solve['opencv_s'] / size:.3f} ({1e3 * solve['opencv_cpu_s'] / size:.3f}) | "
-            f"{stats['resect']} ({100 * stats['resect'] / size:.1f} %) | {why} | {os.getloadavg()[0]:.1f} |")
+            f"{' | '.join(handed)} | {os.getloadavg()[0]:.1f} |")
 
 
 def _per_call_section(trials):
