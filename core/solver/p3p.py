@@ -77,8 +77,8 @@ def p3p(object_xyz, rays):
     s = np.stack([s1, u * s1, v * s1], axis=2)  # (m, 4, 3) distances along the rays
     valid = np.all(np.isfinite(s) & (s > 0), axis=2)
     camera_points = s[..., None] * rays[:, None, :, :]  # (m, 4, 3 points, 3)
-    world_points = np.broadcast_to(object_xyz[:, None], camera_points.shape)
-    positions, rotations = triangle_orientation(world_points, np.where(valid[..., None, None], camera_points, 0.0))
+    # One world triangle per triple, broadcast over its four roots (its frame computed once).
+    positions, rotations = triangle_orientation(object_xyz[:, None], np.where(valid[..., None, None], camera_points, 0.0))
     positions[~valid] = np.nan
     rotations[~valid] = np.nan
     return positions, rotations
@@ -106,11 +106,12 @@ def _triad(points):
 
 
 def triangle_orientation(world_points, camera_points):
-    """:func:`absolute_orientation` of congruent triangles (..., 3, 3), as the three-point poses give them:
+    """:func:`absolute_orientation` of congruent triangles (..., 3, 3) (the world's may broadcast against the
+    camera's), as the three-point poses give them:
     the rotation that takes one triangle's frame to the other's (exact for congruent triangles, where the
     least-squares rotation is the same), without one SVD per triangle."""
     rotation = _triad(camera_points) @ np.swapaxes(_triad(world_points), -1, -2)
     world_mean = world_points.mean(axis=-2)
     camera_mean = camera_points.mean(axis=-2)
-    position = world_mean - np.einsum("...ji,...j->...i", rotation, camera_mean)
+    position = np.broadcast_to(world_mean, camera_mean.shape) - np.einsum("...ji,...j->...i", rotation, camera_mean)
     return position, rotation
