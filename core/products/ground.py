@@ -319,6 +319,11 @@ class RayCaster:
             points[part], distance[part], status[part] = group_points, group_distance, group_status
         return points, distance, status
 
+    def cast_camera(self, camera_xy, threads=None):
+        """:meth:`cast` of the rays through camera-frame points (x, y, 1) (n, 2; a photo's ideal
+        normalised coordinates)."""
+        return self.cast(local_rays(self.frame, camera_xy), threads)
+
     def _cast_group(self, directions):
         n = len(directions)
         points = np.full((n, 3), np.nan)
@@ -575,6 +580,21 @@ def _first_root(coefficients, level):
             tau = np.where(finite, tau - (value - level) / slope, tau)
     tau[~(tau > 0)] = np.inf
     return tau
+
+
+def local_rays(frame, camera_xy):
+    """Unit rays (n, 3) in the photo's local frame through camera-frame points (x, y, 1) (n, 2: a photo's
+    ideal normalised coordinates): ``camera.pixel_to_ray(pixel_xy) @ frame.local_to_camera``, summed out
+    term by term (on a million rays numpy's norm and a BLAS matrix product, with its threads, cost more than
+    the patch cast)."""
+    camera_xy = np.asarray(camera_xy, dtype=float).reshape(-1, 2)
+    x, y = camera_xy[:, 0], camera_xy[:, 1]
+    inverse_length = 1.0 / np.sqrt(x * x + y * y + 1.0)
+    rotation = frame.local_to_camera
+    rays = np.empty((len(camera_xy), 3))
+    for axis in range(3):
+        rays[:, axis] = (x * rotation[0, axis] + y * rotation[1, axis] + rotation[2, axis]) * inverse_length
+    return rays
 
 
 def cast_pixels(orientation, pixel_xy, surface, frame=None):

@@ -81,8 +81,8 @@ def image_to_ground(orientation, pixel_xy, dem=None, height=None):
     if not np.all(np.isfinite(pixels)):
         raise InputError("pixel_xy holds NaN or infinite values.")
     surface = ground.surface_for_photo(orientation, dem, height, frame)
-    rays = _local_rays(orientation.camera, frame, pixels)
-    points, distance, status = caster_for(frame, surface, len(rays)).cast(rays)
+    normalised = orientation.camera.pixel_to_normalised(pixels)
+    points, distance, status = caster_for(frame, surface, len(pixels)).cast_camera(normalised)
     hit = status == ground.HIT
     result_warnings = list(frame.warnings) + list(surface.warnings)
     if len(pixels) and not hit.any():
@@ -92,20 +92,6 @@ def image_to_ground(orientation, pixel_xy, dem=None, height=None):
             result_warnings.append(str(error))
     return GroundResult(ground.to_map_heights(frame, points), hit, status, distance, orientation.crs,
                         [w for w in result_warnings if w])
-
-
-def _local_rays(camera, frame, pixel_xy):
-    """Unit rays (n, 3) in the photo's local frame through pixels (n, 2): ``camera.pixel_to_ray(pixel_xy) @
-    frame.local_to_camera``, summed out term by term (on a million pixels numpy's norm and a BLAS matrix
-    product, with its threads, cost more than the patch cast)."""
-    normalised = camera.pixel_to_normalised(pixel_xy)
-    x, y = normalised[:, 0], normalised[:, 1]
-    length = np.sqrt(x * x + y * y + 1.0)
-    rotation = frame.local_to_camera
-    rays = np.empty((len(normalised), 3))
-    for axis in range(3):
-        rays[:, axis] = (x * rotation[0, axis] + y * rotation[1, axis] + rotation[2, axis]) / length
-    return rays
 
 
 def ground_to_image(orientation, map_xyz, dem=None, height=None):

@@ -27,6 +27,7 @@ import warnings
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
+from scipy import signal
 
 from . import ground
 from ..geodesy.frames import metres_per_unit
@@ -141,92 +142,140 @@ class PatchCaster:
         each ray (n,, metres) and the status (n,) of HIT / ABOVE_HORIZON / MISSED; NaN where not HIT.
         ``threads``: strips of rays cast at once (default: the machine's CPU count)."""
         directions = np.asarray(directions, dtype=float).reshape(-1, 3)
-        n = len(directions)
-        z_min, _ = self.surface.z_range
-        if not n or self.frame.camera_height <= z_min:  # the camera below the whole DEM: nothing to solve
-            return self.caster.cast(directions, threads)
         # The rays' directions in the camera frame, projected: u = x / z, v = y / z.
         rotation = self.frame.local_to_camera
         x, y, z = (directions[:, 0] * rotation[k, 0] + directions[:, 1] * rotation[k, 1]
                    + directions[:, 2] * rotation[k, 2] for k in range(3))
-        axial = z >= math.cos(math.radians(MAX_OFF_AXIS_DEG))
         with np.errstate(divide="ignore", invalid="ignore"):  # rays off the axis are marched: not used
             x /= z
             y /= z
+        return self._cast(x, y, z, directions, threads)
+
+    def cast_camera(self, camera_xy, threads=None):
+        """:meth:`cast` of the rays through camera-frame points (x, y, 1) (n, 2: x right, y down, at unit
+        depth; a photo's ideal normalised coordinates, :meth:`Camera.pixel_to_normalised`), with no unit
+        directions in the local frame to make."""
+        camera_xy = np.asarray(camera_xy, dtype=float).reshape(-1, 2)
+        u, v = np.ascontiguousarray(camera_xy[:, 0]), np.ascontiguousarray(camera_xy[:, 1])
+        return self._cast(u, v, 1.0 / np.sqrt(u * u + v * v + 1.0), None, threads)
+
+    def _directions(self, u, v, directions, index):
+        """The local unit directions of rays ``index``: given, or made from their projection (u, v)."""
+        if directions is not None:
+            return directions[index]
+        return ground.local_rays(self.frame, np.column_stack([u[index], v[index]]))
+
+    def _cast(self, u, v, z, directions, threads):
+        """:meth:`cast` of rays projected in the camera frame (u = x / z, v = y / z; z the cosine of
+        their angle to the camera's axis) and their local unit ``directions`` (None: made when needed)."""
+        n = len(u)
+        z_min, _ = self.surface.z_range
+        if not n or self.frame.camera_height <= z_min:  # the camera below the whole DEM: nothing to solve
+            return self.caster.cast(self._directions(u, v, directions, slice(None)), threads)
+        axial = z >= math.cos(math.radians(MAX_OFF_AXIS_DEG))
         tau_hit = np.full(n, np.inf)
         points = np.full((n, 3), np.nan)
         if axial.all():
             on_axis = None
-            self._solve(directions, x, y, float(z.min()), tau_hit, points, threads)
+            self._solve(u, v, float(z.min()), tau_hit, points, threads)
         else:
             on_axis = np.flatnonzero(axial)
             if len(on_axis):
                 tau_part, points_part = np.full(len(on_axis), np.inf), np.full((len(on_axis), 3), np.nan)
-                self._solve(directions[on_axis], x[on_axis], y[on_axis], float(z[on_axis].min()), tau_part,
-                            points_part, threads)
+                self._solve(u[on_axis], v[on_axis], float(z[on_axis].min()), tau_part, points_part, threads)
                 tau_hit[on_axis], points[on_axis] = tau_part, points_part
         hit = np.isfinite(tau_hit)
         status = np.full(n, ground.MISSED, dtype=np.int8)
         status[hit] = ground.HIT
-        distance = np.where(hit, tau_hit * self.ray_map.scale, np.nan)
+        # tau runs along (u, v, 1), of length 1 / z.
+        with np.errstate(invalid="ignore"):
+            distance = np.where(hit, tau_hit * (self.ray_map.scale / z), np.nan)
         # The rays that meet nothing: above the horizon, or missed (as the march says of them).
         missed = np.flatnonzero(~hit)
         if len(missed):
-            coefficients = self.ray_map.compose(directions[missed])
-            tau_exit = self.caster._box_exit(directions[missed]) / self.ray_map.scale
+            missed_directions = self._directions(u, v, directions, missed)
+            coefficients = self.ray_map.compose(missed_directions)
+            tau_exit = self.caster._box_exit(missed_directions) / self.ray_map.scale
             missed_status = status[missed]
             self.caster.spans(coefficients, tau_exit, missed_status)
             status[missed] = missed_status
         marched = np.flatnonzero(~axial) if on_axis is not None else ()
         if len(marched):
-            points[marched], distance[marched], status[marched] = self.caster.cast(directions[marched], threads)
+            points[marched], distance[marched], status[marched] = self.caster.cast(
+                self._directions(u, v, directions, marched), threads)
         return points, distance, status
 
-    def _grid_rows(self, directions):
-        """Each ray's array row, array column and ellipsoidal height as polynomials in tau (as
-        :meth:`RayCaster._grid_polynomials`), one contiguous row per coefficient: (3 * (degree + 1), n)."""
+    def _camera_terms(self):
+        """The rays' array row, array column and ellipsoidal height as polynomials in tau along (u, v, 1)
+        (the point at ``tau * scale * (u, v, 1)`` in the camera frame), their coefficients polynomials in
+        (u, v): for each power m of tau, (3, terms) over the monomials :data:`_UV_EXPONENTS` of degree 1 to m
+        and (3,) for the constant. Exact: the ray map's monomials of the local direction, each a product of
+        linear forms in (u, v), multiplied out."""
         ray_map = self.ray_map
-        if not hasattr(self, "_grid_terms"):
-            inverse = ~self.surface.transform
-            x, y, h = ray_map.coefficients.T
-            grid = np.stack([inverse.d * x + inverse.e * y, inverse.b * y + inverse.a * x, h])  # (3, terms)
-            degrees = np.array([sum(e) for e in ray_map.exponents])
-            constant = grid[:, 0] + [inverse.f - 0.5, inverse.c - 0.5, 0.0]
-            self._grid_terms = constant, [(np.flatnonzero(degrees == m), grid[:, degrees == m])
-                                          for m in range(1, ray_map.degree + 1)]
-        constant, by_degree = self._grid_terms
         degree = ray_map.degree
-        n = len(directions)
-        # The monomials of the direction (E^i N^j U^k), then each degree's sum by einsum (not a matrix
-        # product: BLAS threads cost more than they bring on these short sums).
-        powers = [[None, np.ascontiguousarray(directions[:, axis])] for axis in range(3)]
+        inverse = ~self.surface.transform
+        rotation = self.frame.local_to_camera
+        # (local axis)(u, v) = rotation[0, axis] u + rotation[1, axis] v + rotation[2, axis], as [u power, v power].
+        linear = [np.array([[rotation[2, axis], rotation[1, axis]], [rotation[0, axis], 0.0]]) for axis in range(3)]
+        powers = [[np.ones((1, 1))] for _ in range(3)]
         for axis in range(3):
-            for _ in range(degree - 1):
-                powers[axis].append(powers[axis][-1] * powers[axis][1])
-        monomials = np.empty((len(ray_map.exponents), n))
-        for term, exponent in enumerate(ray_map.exponents):
-            factors = [powers[axis][e] for axis, e in enumerate(exponent) if e]
-            if not factors:
-                continue
-            monomials[term] = factors[0]
-            for factor in factors[1:]:
-                monomials[term] *= factor
+            for _ in range(degree):
+                powers[axis].append(signal.convolve2d(powers[axis][-1], linear[axis]))
+        by_power = [np.zeros((degree + 1, degree + 1, 3)) for _ in range(degree + 1)]
+        for exponent, coefficient in zip(ray_map.exponents, ray_map.coefficients):
+            product = powers[0][exponent[0]]
+            for axis in (1, 2):
+                product = signal.convolve2d(product, powers[axis][exponent[axis]])
+            m = sum(exponent)
+            by_power[m][:m + 1, :m + 1] += product[:, :, None] * coefficient
+        exponents = _uv_exponents(degree)
+        terms = []
+        for m, polynomial in enumerate(by_power):
+            x, y, h = (np.array([polynomial[i, j, k] for i, j in [(0, 0)] + exponents]) for k in range(3))
+            grid = np.stack([inverse.d * x + inverse.e * y, inverse.a * x + inverse.b * y, h])
+            if m == 0:  # the camera's place
+                grid[:, 0] += [inverse.f - 0.5, inverse.c - 0.5, 0.0]
+            count = (m + 1) * (m + 2) // 2 - 1
+            terms.append((np.ascontiguousarray(grid[:, 1:count + 1]), grid[:, 0].copy()))
+        return exponents, terms
+
+    def _grid_rows(self, u, v):
+        """Each ray's array row, array column and ellipsoidal height as polynomials in tau along (u, v, 1)
+        (as :meth:`RayCaster._grid_polynomials` along the unit direction), one contiguous row per
+        coefficient: (3 * (degree + 1), n)."""
+        if not hasattr(self, "_uv_terms"):
+            self._uv_terms = self._camera_terms()
+        exponents, terms = self._uv_terms
+        degree = self.ray_map.degree
+        n = len(u)
+        monomials = np.empty((len(exponents), n))
+        monomials[0], monomials[1] = u, v
+        for index in range(2, len(exponents)):
+            i, j = exponents[index]
+            if i:
+                np.multiply(monomials[exponents.index((i - 1, j))], u, out=monomials[index])
+            else:
+                np.multiply(monomials[exponents.index((0, j - 1))], v, out=monomials[index])
         result = np.empty((3, degree + 1, n))
-        result[:, 0] = constant[:, None]
-        for m, (terms, coefficients) in enumerate(by_degree, start=1):
-            np.einsum("ot,tn->on", coefficients, monomials[terms], out=result[:, m])
+        result[:, 0] = terms[0][1][:, None]
+        for m in range(1, degree + 1):
+            coefficients, constant = terms[m]
+            # A matrix product: on three rows of a few terms faster than einsum or sums spelled out.
+            np.matmul(coefficients, monomials[:len(coefficients[0])], out=result[:, m])
+            result[:, m] += constant[:, None]
         return result.reshape(3 * (degree + 1), -1)
 
-    def _solve(self, directions, u, v, z_axis, tau, points, threads=None):
-        """The first crossing of each ray (local unit directions (m, 3); projected in the camera frame u, v;
-        ``z_axis`` the smallest cosine of their angle to the camera's axis) into ``tau`` (m,; left inf where
-        none) and its point into ``points`` (m, 3) as map x, y and ellipsoidal height.
+    def _solve(self, u, v, z_axis, tau, points, threads=None):
+        """The first crossing of each ray (projected in the camera frame u, v; ``z_axis`` the smallest
+        cosine of their angle to the camera's axis) into ``tau`` (m,; along (u, v, 1); left inf where none)
+        and its point into ``points`` (m, 3) as map x, y and ellipsoidal height.
 
         The rays are sorted by bucket and taken in strips of about ``STRIP_RAYS`` (whole rows of buckets),
         each with the patches whose bounds reach it, so that the arrays of one strip stay small."""
         m = len(u)
         buckets = _Buckets(u, v)
-        patch_index, bounds = self._all_patch_bounds(z_axis, buckets)
+        patches = self._all_patches(z_axis, buckets)
+        bounds = patches.bounds
         # Strips: runs of bucket rows holding about STRIP_RAYS rays.
         row_starts = buckets.start[::buckets.columns]
         cuts = np.unique(np.searchsorted(row_starts, np.arange(0, m, STRIP_RAYS), side="right") - 1)
@@ -240,28 +289,34 @@ class PatchCaster:
         by_strip = np.argsort(strip_of, kind="stable")
         strip_patch, strip_of = strip_patch[by_strip], strip_of[by_strip]
         strip_start = np.searchsorted(strip_of, np.arange(len(strip_rows)))
+        # Answers in bucket order (each strip a slice of them), put back in the rays' order at the end.
+        tau_sorted = np.full(m, np.inf)
+        points_sorted = np.full((m, 3), np.nan)
 
         def strip(k):
-            patches = strip_patch[strip_start[k]:strip_start[k + 1]]
+            selected = strip_patch[strip_start[k]:strip_start[k + 1]]
             ray0, ray1 = row_starts[strip_rows[k]], buckets.start[strip_rows[k + 1] * buckets.columns]
-            if not len(patches) or ray1 <= ray0:
+            if not len(selected) or ray1 <= ray0:
                 return
-            rays = buckets.order[ray0:ray1]
-            rows = self._grid_rows(directions[rays])
-            patch, ray = buckets.pairs([b[patches] for b in bounds], strip_rows[k], strip_rows[k + 1] - 1)
+            rows = self._grid_rows(buckets.u[ray0:ray1], buckets.v[ray0:ray1])
+            patch, ray = buckets.pairs([b[selected] for b in bounds], strip_rows[k], strip_rows[k + 1] - 1)
             ray -= ray0
-            chosen = patches[patch]
-            crossing = self._crossings(patch_index[0][chosen], patch_index[1][chosen], rows, ray)
-            found = crossing < np.inf
-            best = np.full(ray1 - ray0, np.inf)
+            crossing = self._crossings(patches, selected[patch], rows, ray)
+            found = np.flatnonzero(crossing < np.inf)
+            best = tau_sorted[ray0:ray1]  # the strips' slices are disjoint: the threads write apart
             _keep_smallest(best, ray[found], crossing[found])
             hit = np.flatnonzero(best < np.inf)
-            found_rows = rows[:, hit].reshape(3, -1, len(hit))
-            row, col, height = (ground._horner(found_rows[j], best[hit]) for j in range(3))
+            out = points_sorted[ray0:ray1]
+            if len(hit) == len(best):
+                found_rows, found_tau = rows.reshape(3, -1, len(hit)), best
+            else:
+                found_rows, found_tau = rows[:, hit].reshape(3, -1, len(hit)), best[hit]
+            row, col, height = (ground._horner(found_rows[j], found_tau) for j in range(3))
             x, y = ground.apply_affine(self.surface.transform, col + 0.5, row + 0.5)
-            # The strips' rays are disjoint: the threads write to different elements.
-            tau[rays] = best
-            points[rays[hit]] = np.column_stack([x, y, height])
+            if len(hit) == len(best):
+                out[:, 0], out[:, 1], out[:, 2] = x, y, height
+            else:
+                out[hit] = np.column_stack([x, y, height])
 
         strips = range(len(strip_rows) - 1)
         threads = min(len(strips), threads or os.cpu_count() or 1)
@@ -271,18 +326,21 @@ class PatchCaster:
         else:  # numpy releases the GIL in its loops: strips run side by side
             with ThreadPoolExecutor(max_workers=threads) as pool:
                 list(pool.map(strip, strips))
+        inverse = np.empty(m, np.intp)
+        inverse[buckets.order] = np.arange(m)
+        np.take(tau_sorted, inverse, out=tau)
+        np.take(points_sorted, inverse, axis=0, out=points)
 
-    def _all_patch_bounds(self, z_axis, buckets):
-        """The array row and column (float) of the first corner of every patch the rays may cross, and
-        their bounds (u0, u1, v0, v1), taken in bands of ``BAND_PATCHES``."""
+    def _all_patches(self, z_axis, buckets):
+        """The patches the rays may cross (:class:`_Patches`), taken in bands of ``BAND_PATCHES``."""
         heights = self.surface.heights
         band = max(1, BAND_PATCHES // max(heights.shape[1] - 1, 1))
         parts = [self._patch_bounds(row0, min(row0 + band, heights.shape[0] - 1), z_axis, buckets)
                  for row0 in range(0, heights.shape[0] - 1, band)]
         if not parts:  # a single row of cells: no patch
             parts = [(np.zeros(0, np.intp), np.zeros(0, np.intp), [np.zeros(0)] * 4)]
-        rows, cols = (np.concatenate([part[j] for part in parts]).astype(float) for j in range(2))
-        return (rows, cols), [np.concatenate([part[2][j] for part in parts]) for j in range(4)]
+        rows, cols = (np.concatenate([part[j] for part in parts]) for j in range(2))
+        return _Patches(heights, rows, cols, [np.concatenate([part[2][j] for part in parts]) for j in range(4)])
 
     def _patch_bounds(self, row0, row1, z_axis, buckets):
         """The patches between node rows row0..row1 that hold heights and can be crossed by the rays:
@@ -362,20 +420,12 @@ class PatchCaster:
             values[none & ~everywhere] = fill  # wholly behind the cut: no ray crosses it
         return u0, u1, v0, v1
 
-    def _crossings(self, patch_row, patch_col, rows, ray):
-        """The crossing from above to below (tau; inf where none) of ray ``ray`` in the patch whose first
-        corner is at array (``patch_row``, ``patch_col``), from the polynomial ``rows`` of :meth:`_grid_rows`:
-        the root of the ray's height above the patch to second order in tau, then Newton on the exact
-        polynomials."""
-        heights = self.surface.heights
-        cols = heights.shape[1]
-        flat = heights.ravel()
-        index = (patch_row * cols + patch_col).astype(np.intp)
-        h00, h01 = flat[index], flat[index + 1]
-        index += cols
-        h10, h11 = flat[index], flat[index + 1]
-        slope_row, slope_col = h10 - h00, h01 - h00
-        twist = h11 - h10 - slope_col
+    def _crossings(self, patches, chosen, rows, ray):
+        """The crossing from above to below (tau; inf where none) of ray ``ray`` in patch ``chosen`` (of
+        ``patches``, a :class:`_Patches`), from the polynomial ``rows`` of :meth:`_grid_rows`: the root of
+        the ray's height above the patch to second order in tau, then Newton on the exact polynomials."""
+        patch_row, patch_col = patches.row[chosen], patches.col[chosen]
+        h00, slope_row, slope_col, twist = (values[chosen] for values in patches.heights)
         degree = len(rows) // 3 - 1
         # The constant terms are the camera's, the same for every ray.
         row_camera, col_camera, h_camera = rows[0, 0], rows[degree + 1, 0], rows[2 * (degree + 1), 0]
@@ -528,8 +578,28 @@ class _Buckets:
         position = first[run] + _offsets(lengths)
         patch = patch[run]
         u, v = self.u[position], self.v[position]
-        inside = (u >= u0[patch]) & (u <= u1[patch]) & (v >= v0[patch]) & (v <= v1[patch])
+        inside = np.flatnonzero((u >= u0[patch]) & (u <= u1[patch]) & (v >= v0[patch]) & (v <= v1[patch]))
         return patch[inside], position[inside]
+
+
+class _Patches:
+    """DEM patches by the array row and column (float) of their first corner, their bilinear surface's terms
+    (``heights``: h00, slope along rows, slope along columns, twist) and their bounds (u0, u1, v0, v1)."""
+
+    def __init__(self, grid_heights, rows, cols, bounds):
+        self.row, self.col, self.bounds = rows.astype(float), cols.astype(float), bounds
+        flat = grid_heights.ravel()
+        index = rows * grid_heights.shape[1] + cols
+        h00, h01 = flat[index], flat[index + 1]
+        index += grid_heights.shape[1]
+        h10, h11 = flat[index], flat[index + 1]
+        slope_col = h01 - h00
+        self.heights = (h00, h10 - h00, slope_col, h11 - h10 - slope_col)
+
+
+def _uv_exponents(degree):
+    """Exponents (i, j) of the monomials u^i v^j of degree 1 to ``degree``, by degree."""
+    return [(total - j, j) for total in range(1, degree + 1) for j in range(total + 1)]
 
 
 def _repeat_ranges(lengths):
