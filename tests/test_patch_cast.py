@@ -190,3 +190,39 @@ def test_the_patch_cast_serves_many_rays_and_the_march_few():
     assert isinstance(caster_for(frame, surface, patches), PatchCaster)
     assert type(caster_for(frame, surface, patches // 100)) is ground.RayCaster
     assert type(caster_for(frame, ground.Surface.constant(10.0), 10**7)) is ground.RayCaster
+
+
+def _cast_camera_as_cast(frame, surface, camera_xy):
+    """cast_camera of camera-frame points (x, y, 1) against cast of their unit rays: the same status, and
+    the same points and distances within 1e-8 m (two spellings of the same ray polynomials)."""
+    camera_xy = np.asarray(camera_xy, float)
+    rays = ground.local_rays(frame, camera_xy)
+    patches = PatchCaster(frame, surface)
+    points, distance, status = patches.cast_camera(camera_xy)
+    expected_points, expected_distance, expected_status = patches.cast(rays)
+    np.testing.assert_array_equal(status, expected_status)
+    np.testing.assert_allclose(points, expected_points, atol=1e-8, rtol=0)
+    np.testing.assert_allclose(distance, expected_distance, atol=1e-8, rtol=0)
+    # The rays themselves: unit, and through (x, y, 1) in the camera frame.
+    camera_rays = rays @ frame.local_to_camera.T
+    np.testing.assert_allclose(np.linalg.norm(rays, axis=1), 1.0, atol=1e-15)
+    np.testing.assert_allclose(camera_rays[:, :2] / camera_rays[:, 2:], camera_xy, rtol=1e-12, atol=1e-12)
+    return status
+
+
+def test_rays_given_in_the_camera_frame_meet_the_ground_as_their_unit_directions(ridge_surface, curved):
+    # The ridge seen from above and from below its crest (sky, ground beyond the DEM, the ridge in front),
+    # with rays beyond MAX_OFF_AXIS_DEG from the axis (marched), and the curved block (a ray map of degree 3).
+    for height in (scenes.RIDGE_POSITION[2], 150.0):
+        orientation, frame = _ridge_frame(height)
+        surface = ground.read_dem_surface(ridge_surface, orientation.crs, frame=frame)
+        camera_xy = orientation.camera.pixel_to_normalised(ground.photo_grid(orientation.camera, 120, 80))
+        camera_xy = np.vstack([camera_xy, [[12.0, 0.5], [-0.3, 15.0], [0.0, 0.0]]])  # 85-86 degrees off the axis
+        status = _cast_camera_as_cast(frame, surface, camera_xy)
+        assert np.bincount(status, minlength=3)[ground.HIT] > 1000
+    scene, orientation = curved
+    frame = PhotoFrame(orientation)
+    surface = ground.read_dem_surface(scene.dem, orientation.crs, frame=frame)
+    assert PatchCaster(frame, surface).ray_map.degree > 2
+    status = _cast_camera_as_cast(frame, surface, orientation.camera.pixel_to_normalised(scene.pixel_xy))
+    assert np.all(status == ground.HIT)
