@@ -9,8 +9,9 @@ cross it (the patch lies in the convex hull of its corners, to within the Earth'
 the fit of the nodes' positions and that of the rays' map polynomials: a margin covers them). The rays are sorted into buckets of their
 direction, so each patch finds the rays inside its bounds; each ray-patch pair is then solved in closed
 form and refined on the very polynomials and bilinear surface the march uses (the ray's array row, column
-and ellipsoidal height in its length, :meth:`RayCaster._grid_polynomials`), and a ray's hit is the nearest
-of its pairs. Within one patch the ray's height above the surface is, to the ray's curvature, a quadratic
+and ellipsoidal height in its length, :meth:`RayCaster._grid_polynomials`; here along (x, y, 1) in the
+camera frame rather than the unit direction, their coefficients multiplied out once as polynomials in x and
+y, so a ray needs only its projection), and a ray's hit is the nearest of its pairs. Within one patch the ray's height above the surface is, to the ray's curvature, a quadratic
 in its length: its root where the ray passes from above the surface to below it is taken, then one Newton
 step on the exact polynomials.
 
