@@ -261,8 +261,8 @@ class PatchCaster:
         result[:, 0] = terms[0][1][:, None]
         for m in range(1, degree + 1):
             coefficients, constant = terms[m]
-            # A matrix product: on three rows of a few terms faster than einsum or sums spelled out.
-            np.matmul(coefficients, monomials[:len(coefficients[0])], out=result[:, m])
+            # einsum, not a matrix product: BLAS's threads, beside the strips' own, cost more than they bring.
+            np.einsum("ot,tn->on", coefficients, monomials[:len(coefficients[0])], out=result[:, m])
             result[:, m] += constant[:, None]
         return result.reshape(3 * (degree + 1), -1)
 
@@ -290,9 +290,6 @@ class PatchCaster:
         by_strip = np.argsort(strip_of, kind="stable")
         strip_patch, strip_of = strip_patch[by_strip], strip_of[by_strip]
         strip_start = np.searchsorted(strip_of, np.arange(len(strip_rows)))
-        # Answers in bucket order (each strip a slice of them), put back in the rays' order at the end.
-        tau_sorted = np.full(m, np.inf)
-        points_sorted = np.full((m, 3), np.nan)
 
         def strip(k):
             selected = strip_patch[strip_start[k]:strip_start[k + 1]]
@@ -304,20 +301,19 @@ class PatchCaster:
             ray -= ray0
             crossing = self._crossings(patches, selected[patch], rows, ray)
             found = np.flatnonzero(crossing < np.inf)
-            best = tau_sorted[ray0:ray1]  # the strips' slices are disjoint: the threads write apart
+            best = np.full(ray1 - ray0, np.inf)
             _keep_smallest(best, ray[found], crossing[found])
             hit = np.flatnonzero(best < np.inf)
-            out = points_sorted[ray0:ray1]
+            rays = buckets.order[ray0:ray1]
+            # The strips' rays are disjoint: the threads write to different elements.
+            tau[rays] = best
             if len(hit) == len(best):
-                found_rows, found_tau = rows.reshape(3, -1, len(hit)), best
+                found_rows, found_tau, found_rays = rows.reshape(3, -1, len(hit)), best, rays
             else:
-                found_rows, found_tau = rows[:, hit].reshape(3, -1, len(hit)), best[hit]
+                found_rows, found_tau, found_rays = rows[:, hit].reshape(3, -1, len(hit)), best[hit], rays[hit]
             row, col, height = (ground._horner(found_rows[j], found_tau) for j in range(3))
             x, y = ground.apply_affine(self.surface.transform, col + 0.5, row + 0.5)
-            if len(hit) == len(best):
-                out[:, 0], out[:, 1], out[:, 2] = x, y, height
-            else:
-                out[hit] = np.column_stack([x, y, height])
+            points[found_rays] = np.column_stack([x, y, height])
 
         strips = range(len(strip_rows) - 1)
         threads = min(len(strips), threads or os.cpu_count() or 1)
@@ -327,10 +323,6 @@ class PatchCaster:
         else:  # numpy releases the GIL in its loops: strips run side by side
             with ThreadPoolExecutor(max_workers=threads) as pool:
                 list(pool.map(strip, strips))
-        inverse = np.empty(m, np.intp)
-        inverse[buckets.order] = np.arange(m)
-        np.take(tau_sorted, inverse, out=tau)
-        np.take(points_sorted, inverse, axis=0, out=points)
 
     def _all_patches(self, z_axis, buckets):
         """The patches the rays may cross (:class:`_Patches`), taken in bands of ``BAND_PATCHES``."""
