@@ -39,6 +39,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SEED = 14
 GCPS_PER_PHOTO = 20
 CAMERA = dict(width=4000, height=3000, focal_px=4000.0)
+PARTS = ("per-call", "profile", "e2e", "solve")
 
 
 def make_block(path, photos, gcps_per_photo=GCPS_PER_PHOTO, seed=SEED):
@@ -208,6 +209,8 @@ def main():
     parser.add_argument("--sizes", type=int, nargs="+", default=[1000, 10000, 100000])
     parser.add_argument("--trials", type=int, default=200)
     parser.add_argument("--out", default=os.path.join(HERE, "results", "archive.md"))
+    parser.add_argument("--parts", nargs="+", choices=PARTS, default=list(PARTS),
+                        help="the parts to run (default: all)")
     parser.add_argument("--child", nargs="+")
     parser.add_argument("--solve-only", action="store_true",
                         help="only the pure solve at each size (resect_many against OpenCV), printed as its table")
@@ -241,40 +244,33 @@ def main():
         "20th photo); robust estimation; f = 4000 px. The per-call medians and the profiles are measured first, "
         "then the sizes from the smallest (a stopped run keeps the sizes done).",
     ]
-    per_call_lines = _per_call_section(args.trials)
-    profile_lines = _profile_section(work, min(args.sizes))
+    per_call_lines = _per_call_section(args.trials) if "per-call" in args.parts else []
+    profile_lines = _profile_section(work, min(args.sizes)) if "profile" in args.parts else []
     e2e_lines = [
         "", "## End to end (one process per size: reading, geodesy, solve, JSON + HTML reports, summary, OPK table)",
         "",
         "| photos | GCP rows | wall s | photos/s | CPU ms/photo | reading s | peak memory MB | files written | load |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
-    solve_lines = _solve_header()
+    solve_lines = _solve_header() if "solve" in args.parts else []
     per_size = {}
     for size in sorted(args.sizes):
         gcp_file = os.path.join(work, f"gcp_list_{size}.txt")
         make_block(gcp_file, size)
         out = os.path.join(work, f"out_{size}")
         os.makedirs(out)
-        e2e = _run_child("e2e", gcp_file, out)
-        per_size[size] = e2e
-        e2e_lines.append(f"| {size} | {size * GCPS_PER_PHOTO} | {e2e['wall_s']:.1f} | {size / e2e['wall_s']:.0f} | "
-                         f"{1e3 * e2e['cpu_s'] / size:.2f} | {e2e['read_s']:.1f} | {e2e['peak_rss_mb']:.0f} | "
-                         f"{e2e['files']} | {os.getloadavg()[0]:.1f} |")
+        if "e2e" in args.parts:
+            e2e = _run_child("e2e", gcp_file, out)
+            per_size[size] = e2e
+            e2e_lines.append(f"| {size} | {size * GCPS_PER_PHOTO} | {e2e['wall_s']:.1f} | {size / e2e['wall_s']:.0f} | "
+                             f"{1e3 * e2e['cpu_s'] / size:.2f} | {e2e['read_s']:.1f} | {e2e['peak_rss_mb']:.0f} | "
+                             f"{e2e['files']} | {os.getloadavg()[0]:.1f} |")
         shutil.rmtree(out)
-        solve_lines.append(_solve_row(work, size, gcp_file))
-        sizes = sorted(per_size)
-        linearity = []
-        if len(sizes) > 1:
-            first, last = sizes[0], sizes[-1]
-            ratio = (per_size[last]["wall_s"] / per_size[first]["wall_s"]) / (last / first)
-            cpu_ratio = (per_size[last]["cpu_s"] / per_size[first]["cpu_s"]) / (last / first)
-            linearity = ["", f"Linearity: {last} photos took {ratio:.2f} times {last // first} x the wall time of "
-                             f"{first} ({cpu_ratio:.2f} times in CPU time; 1.00 is linear). Peak memory per photo "
-                             f"at {last}: {1e3 * per_size[last]['peak_rss_mb'] / last:.1f} kB; between {first} and "
-                             f"{last}: {1e3 * (per_size[last]['peak_rss_mb'] - per_size[first]['peak_rss_mb']) / (last - first):.1f}"
-                             " kB per photo more."]
-        _write(args.out, header + e2e_lines + linearity + solve_lines + per_call_lines + profile_lines
+        if "solve" in args.parts:
+            solve_lines.append(_solve_row(work, size, gcp_file))
+        else:
+            os.unlink(gcp_file)
+        _write(args.out, header + e2e_lines + _linearity(per_size) + solve_lines + per_call_lines + profile_lines
                + ["", f"Run time of the benchmark so far: {(time.time() - started) / 60:.1f} min."])
     with open(args.out, encoding="utf-8") as stream:
         print(stream.read())
@@ -307,6 +303,22 @@ def _solve_row(work, size, gcp_file=None):
             f"{1e3 * solve['resect_many_plain_s'] / size:.3f} ({1e3 * solve['resect_many_plain_cpu_s'] / size:.3f}) | "
             f"{1e3 * solve['opencv_s'] / size:.3f} ({1e3 * solve['opencv_cpu_s'] / size:.3f}) | "
             f"{' | '.join(handed)} | {os.getloadavg()[0]:.1f} |")
+
+
+def _linearity(per_size):
+    """The line comparing the largest size with the smallest (time and memory per photo)."""
+    sizes = sorted(per_size)
+    linearity = []
+    if len(sizes) > 1:
+        first, last = sizes[0], sizes[-1]
+        ratio = (per_size[last]["wall_s"] / per_size[first]["wall_s"]) / (last / first)
+        cpu_ratio = (per_size[last]["cpu_s"] / per_size[first]["cpu_s"]) / (last / first)
+        linearity = ["", f"Linearity: {last} photos took {ratio:.2f} times {last // first} x the wall time of "
+                         f"{first} ({cpu_ratio:.2f} times in CPU time; 1.00 is linear). Peak memory per photo "
+                         f"at {last}: {1e3 * per_size[last]['peak_rss_mb'] / last:.1f} kB; between {first} and "
+                         f"{last}: {1e3 * (per_size[last]['peak_rss_mb'] - per_size[first]['peak_rss_mb']) / (last - first):.1f}"
+                         " kB per photo more."]
+    return linearity
 
 
 def _per_call_section(trials):

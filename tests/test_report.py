@@ -125,3 +125,30 @@ def test_write_json_keeps_an_existing_file(tmp_path, synthetic_result):
     with pytest.raises(InputError, match="exists"):
         result.write_json(path)
     result.write_json(path, overwrite=True)
+
+
+def test_report_text_has_one_gcp_and_one_covariance_row_per_line(synthetic_result):
+    result, _ = synthetic_result
+    text = result.to_json()
+    lines = text.splitlines()
+    report = json.loads(text)
+    assert report == json.loads(json.dumps(result.to_dict()))  # the same values as the compact text
+    gcp_lines = [line for line in lines if line.lstrip().startswith('{"id": ')]
+    assert len(gcp_lines) == len(report["gcps"])
+    assert [json.loads(line.strip().rstrip(",")) for line in gcp_lines] == report["gcps"]
+    start = lines.index('  "covariance": [')
+    assert [json.loads(line.strip().rstrip(",")) for line in lines[start + 1:start + 7]] == report["covariance"]
+    assert lines[start + 7] == "  ],"
+    assert '  "position": {' in lines and '    "x": ' + repr(report["position"]["x"]) + "," in lines
+
+
+def test_report_text_of_numpy_values_and_nan():
+    from resection.core.io.json_text import to_json
+
+    data = {"a": np.float64(1.5), "b": np.arange(3), "c": {"d": [np.nan, np.int64(2), np.bool_(True)]},
+            "e": [[float("inf"), 1.0]], "f": {}, "g": []}
+    text = to_json(data)
+    assert json.loads(text) == {"a": 1.5, "b": [0, 1, 2], "c": {"d": [None, 2, True]}, "e": [[None, 1.0]], "f": {},
+                                "g": []}
+    assert to_json(data, indent=None) == ('{"a": 1.5, "b": [0, 1, 2], "c": {"d": [null, 2, true]}, '
+                                          '"e": [[null, 1.0]], "f": {}, "g": []}')

@@ -2,12 +2,20 @@
 
 NaN and infinities become null (JSON has none), numpy scalars and arrays become numbers and lists, a CRS its
 WKT, and objects with ``to_dict()`` their dict.
+
+The text is laid out for a person and written fast: objects are indented down to :data:`LAYOUT_LEVELS`
+levels and lists of objects or lists (a report's GCPs, a covariance's rows) get one item per line; what lies
+deeper, and every list of plain values, is written compact on its line by the json module's C encoder (the
+pure-Python encoder that an ``indent`` needs would cost milliseconds per report).
 """
 
 import json
 import math
 
 import numpy as np
+
+# Levels of objects laid out one key per line; deeper values are compact on their line.
+LAYOUT_LEVELS = 2
 
 
 def _builtin(value):
@@ -34,6 +42,59 @@ def _clean(value):
     return value
 
 
+_COMPACT = json.JSONEncoder(allow_nan=False, separators=(", ", ": "), default=_builtin)
+
+
+def _layout(value, level, indent, parts):
+    """Append the text of ``value`` at ``level`` to ``parts`` (see the module's docstring)."""
+    if isinstance(value, np.ndarray):
+        value = value.tolist()  # laid out as the list it is
+    if level < LAYOUT_LEVELS and isinstance(value, dict) and value:
+        inner = "\n" + " " * (indent * (level + 1))
+        parts.append("{")
+        for position, (key, item) in enumerate(value.items()):
+            parts.append(("," if position else "") + inner + _COMPACT.encode(str(key)) + ": ")
+            _layout(item, level + 1, indent, parts)
+        parts.append("\n" + " " * (indent * level) + "}")
+    elif (level < LAYOUT_LEVELS and isinstance(value, list) and value
+          and all(isinstance(item, (dict, list)) for item in value)):
+        inner = "\n" + " " * (indent * (level + 1))
+        parts.append("[" + inner + ("," + inner).join(_COMPACT.encode(item) for item in value)
+                     + "\n" + " " * (indent * level) + "]")
+    else:
+        parts.append(_leaf(value))
+
+
+def _leaf(value):
+    """Compact text of a value on its line: the common scalars directly, the rest by the C encoder."""
+    kind = type(value)
+    if kind is float:
+        if not math.isfinite(value):
+            raise ValueError("NaN or infinity")
+        return float.__repr__(value)
+    if kind is str:
+        return _COMPACT.encode(value)
+    if value is None:
+        return "null"
+    if kind is bool:
+        return "true" if value else "false"
+    if kind is int:
+        return int.__repr__(value)
+    return _COMPACT.encode(value)
+
+
 def to_json(data, indent=2):
-    """JSON text of ``data`` (dicts, lists, numbers, strings, numpy values), NaN as null."""
-    return json.dumps(_clean(data), indent=indent, allow_nan=False)
+    """JSON text of ``data`` (dicts, lists, numbers, strings, numpy values), NaN as null; ``indent=None``:
+    all on one line."""
+    try:
+        return _text(data, indent)
+    except ValueError:  # a NaN or an infinity somewhere: replaced by null, the slow way
+        return _text(_clean(data), indent)
+
+
+def _text(data, indent):
+    if indent is None:
+        return json.dumps(data, default=_builtin, allow_nan=False)
+    parts = []
+    _layout(data, 0, indent, parts)
+    return "".join(parts)
