@@ -43,6 +43,8 @@ _POLL_SECONDS = 0.1
 # and cancel stay responsive and a cluster's workers share the work.
 CHUNK_PHOTOS = 64
 MIN_CHUNKS = 32
+# Chunks submitted to an executor at once, at the least (see chunks_in_flight).
+MIN_IN_FLIGHT = 4
 # The journal of a report folder: one JSON line per photo finished.
 JOURNAL = ".resection-batch.jsonl"
 # What a lean outcome keeps of its report (with ``report_file``): what summary.csv and the OPK table need.
@@ -250,21 +252,21 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
     if stream is not None:
         for outcome in stream.done_outcomes(chunks):
             finished[outcome.image] = outcome
-    todo = []
-    for chunk in chunks:
-        if all(image in finished for image in chunk):
-            continue
+    def chunk_jobs(chunk):
+        # Each photo gets only its own GCPs (less to send to a remote worker), built as its chunk is handed
+        # out, so that the subsets of chunks not yet run are not held; a photo without GCPs or without a
+        # camera is a failed outcome, and the others go on.
         jobs = []
         for image in chunk:
-            # Each photo gets only its own GCPs (less to send to a remote worker); a photo without GCPs or
-            # without a camera is a failed outcome, and the others go on.
             subset = cameras[image] if isinstance(cameras[image], PhotoOutcome) else _subset(gcps, image)
             if isinstance(subset, PhotoOutcome):
                 record(subset)
             else:
                 jobs.append((image, subset, cameras[image]))
-        if jobs:
-            todo.append(jobs)
+        return jobs
+
+    todo = (jobs for jobs in (chunk_jobs(chunk) for chunk in chunks
+                              if not all(image in finished for image in chunk)) if jobs)
     try:
         if executor is None:
             for jobs in todo:
@@ -312,34 +314,56 @@ def _shared_camera(gcps, camera, images, options):
     return calibrate_shared(photos, camera, options["calibrate"], robust=options["robust"])
 
 
+def chunks_in_flight(executor):
+    """How many chunks ``orient_batch`` keeps submitted to ``executor`` at once: two per worker and two more
+    (a pool's ``_max_workers``, a dask client's threads), at least :data:`MIN_IN_FLIGHT`; the next chunk is
+    submitted as one finishes, so memory holds these chunks, not the whole batch."""
+    workers = getattr(executor, "_max_workers", None)
+    if workers is None and callable(getattr(executor, "nthreads", None)):
+        try:
+            workers = sum(executor.nthreads().values())
+        except Exception:  # a client without a cluster yet: the minimum
+            workers = None
+    return max(MIN_IN_FLIGHT, 2 * int(workers or 0) + 2)
+
+
 def _run_on_executor(executor, todo, options, record, stop, batch):
     done = queue.Queue()
     futures = {}
-    for jobs in todo:
+    window = chunks_in_flight(executor)
+
+    def submit_next():
+        jobs = next(todo, None)
+        if jobs is None:
+            return False
         future = executor.submit(orient_chunk, jobs, options)
-        futures[future] = jobs
+        futures[future] = [image for image, _, _ in jobs]
         future.add_done_callback(done.put)
-    remaining = set(futures)
-    while remaining:
+        return True
+
+    while len(futures) < window and submit_next():
+        pass
+    while futures:
         if stop():
             batch.cancelled = True
-            for future in remaining:
+            for future in futures:
                 future.cancel()
             return
         try:
             future = done.get(timeout=_POLL_SECONDS)
         except queue.Empty:
             continue
-        if future not in remaining:
+        if future not in futures:
             continue
-        remaining.discard(future)
+        images = futures.pop(future)
         try:
             outcomes = future.result()
         except Exception as error:  # the worker itself died, or the future was cancelled elsewhere
             outcomes = [PhotoOutcome(image, error=f"{type(error).__name__}: {error}", error_type=type(error).__name__)
-                        for image, _, _ in futures[future]]
+                        for image in images]
         for outcome in outcomes:
             record(outcome)
+        submit_next()
 
 
 def _subset(gcps, image):
