@@ -233,8 +233,8 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
                   ("the camera file", camera if isinstance(camera, (str, os.PathLike)) else None),
                   ("the DEM", dem), ("the fiducial marks", fiducials if isinstance(fiducials, (str, os.PathLike)) else None)]
         inputs += [("the photo", path) for path in (photo_files or {}).values()]
-        stream = ReportStream(report_folder, images, _fingerprint(gcp_path_or_set, gcps, cameras, options, images),
-                              inputs, opk_table)
+        stream = ReportStream(report_folder, images,
+                              _fingerprint(gcp_path_or_set, gcps, cameras, options, images, inputs), inputs, opk_table)
     size = chunk_size(len(images))
     chunks = [images[start:start + size] for start in range(0, len(images), size)]
     stop = cancel or (lambda: False)
@@ -470,23 +470,45 @@ def _previous_reports(folder, summary):
     return reports
 
 
-def _fingerprint(source, gcps, cameras, options, images):
-    """What a resumed run must share with the run it resumes: the GCP list (the file's size and modification
-    time, or the points of a GcpSet), the cameras, the options, the photos and the software's version."""
+# Input files up to this size are fingerprinted by their content, larger ones (a DEM) by size and time.
+CONTENT_HASH_BYTES = 1 << 28
+
+
+def _fingerprint(source, gcps, cameras, options, images, inputs=()):
+    """What a resumed run must share with the run it resumes: the GCP list (the file's content, or the points
+    of a GcpSet), the other input files (their content; size and modification time above
+    :data:`CONTENT_HASH_BYTES`), the cameras, the options, the photos and the software's version. A file
+    copied, touched or restored with its content unchanged resumes; one edited does not."""
     from .report import software_version
 
     digest = hashlib.sha256()
     if isinstance(source, GcpSet):
-        digest.update(gcps.map_xyz.tobytes() + gcps.pixel_xy.tobytes() + "\0".join(gcps.ids).encode())
-    else:
-        status = os.stat(source)
-        digest.update(f"{os.path.abspath(os.fspath(source))}\0{status.st_size}\0{status.st_mtime_ns}".encode())
+        digest.update(gcps.map_xyz.tobytes() + gcps.pixel_xy.tobytes() + "\0".join(gcps.ids).encode()
+                      + "\0".join(str(p.image) for p in gcps.points).encode())
+    for what, path in inputs:
+        if path is not None:
+            digest.update(f"{what}\0{_file_stamp(path)}\0".encode())
     cameras_text = [c.to_dict() if isinstance(c, Camera) else c.error if isinstance(c, PhotoOutcome) else str(c)
                     for c in cameras.values()]  # a film certificate's path is read per scan
     digest.update(json.dumps([str(gcps.crs.to_wkt()) if gcps.crs is not None else None, cameras_text,
                               {k: (str(v) if v is not None else None) for k, v in sorted(options.items())},
                               images, software_version()], default=str).encode())
     return digest.hexdigest()
+
+
+def _file_stamp(path):
+    """A file's content digest (size and modification time for a large file or a folder)."""
+    try:
+        status = os.stat(path)
+        if not os.path.isfile(path) or status.st_size > CONTENT_HASH_BYTES:
+            return f"{status.st_size}\0{status.st_mtime_ns}"
+        digest = hashlib.sha256()
+        with open(path, "rb") as stream:
+            for block in iter(lambda: stream.read(1 << 20), b""):
+                digest.update(block)
+        return digest.hexdigest()
+    except OSError as error:  # unreadable: a rerun cannot be matched to it
+        return f"unreadable {error}"
 
 
 class ReportStream:

@@ -86,6 +86,27 @@ def test_a_rerun_with_other_inputs_starts_again(tmp_path):
     assert len(counted) == 40  # other options: every photo again
 
 
+def test_a_rerun_resumes_by_the_gcp_list_s_content_not_its_time_or_name(tmp_path):
+    gcp_file = tmp_path / "gcp_list.txt"
+    camera = write_odm_block(gcp_file, np.random.default_rng(23), photos=40)
+    folder = tmp_path / "reports"
+    orient_batch(str(gcp_file), camera, report_folder=folder)
+    status = gcp_file.stat()
+    os.utime(gcp_file, ns=(status.st_atime_ns, status.st_mtime_ns + 10**9))  # touched, content unchanged
+    copy = tmp_path / "copy_of_gcp_list.txt"
+    copy.write_bytes(gcp_file.read_bytes())
+    counted = []
+    orient_batch(str(gcp_file), camera, report_folder=folder, progress=lambda *_: counted.append(1))
+    orient_batch(str(copy), camera, report_folder=folder, progress=lambda *_: counted.append(1))
+    assert counted == []  # the same content: done, nothing to orient again
+    lines = copy.read_text().splitlines()
+    first = lines[1].split(" ")
+    first[0] = f"{float(first[0]) + 0.5:.3f}"  # one GCP moved half a metre
+    copy.write_text("\n".join([lines[0], " ".join(first)] + lines[2:]) + "\n")
+    orient_batch(str(copy), camera, report_folder=folder, progress=lambda *_: counted.append(1))
+    assert len(counted) == 40  # another GCP list: every photo again
+
+
 def test_a_batch_on_a_dask_cluster_writes_the_bytes_of_the_serial_run(tmp_path):
     from dask.distributed import Client, LocalCluster
 
