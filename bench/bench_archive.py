@@ -1,6 +1,7 @@
 """Archive scale: orient_batch end to end at 1 000, 10 000 and 100 000 photos against OpenCV, in one run.
 
     bench/.venv/bin/python bench/bench_archive.py [--sizes 1000 10000 100000] [--out bench/results/archive.md]
+        [--parts per-call profile e2e solve] [--workers 2]
     bench/.venv/bin/python bench/bench_archive.py --solve-only --sizes 1000 10000   (the pure solve alone)
 
 For each size a GCP file is generated (deterministically: seed 14) in UTM 33N (an ODM gcp_list.txt, 20 GCPs per
@@ -8,7 +9,7 @@ photo, 1 px noise, one GCP 150 px off in every 20th photo; f = 4000 px, 4000 x 3
 fresh process whose peak resident memory is read at its end:
 
 * end to end: ``read_gcps`` and ``orient_batch(robust=True, report_folder=..., opk_table=...)`` (reading,
-  geodesy, solve, JSON and HTML reports, summary.csv and the OPK table on disk);
+  geodesy, solve, JSON and HTML reports, summary.csv and the OPK table on disk), on ``--workers`` processes;
 * the pure solve on the same photos: their GCPs in each photo's local frame, solved by ``resect_many``
   (robust and not), and by a plain loop of OpenCV's SQPNP + solvePnPRefineLM (which does no geodesy and no
   blunder detection), with how many photos ``resect_many`` handed to ``resect``.
@@ -79,19 +80,32 @@ def _camera():
     return Camera(CAMERA["width"], CAMERA["height"], CAMERA["focal_px"])
 
 
-def child_end_to_end(gcp_file, out):
+def child_end_to_end(gcp_file, out, workers="1"):
+    """read_gcps and orient_batch with reports on disk, on ``workers`` processes (a ProcessPoolExecutor; 1:
+    this process); CPU time and peak memory count the workers too."""
+    from concurrent.futures import ProcessPoolExecutor
+
     from resection.core import read_gcps
     from resection.core.batch import orient_batch
 
+    workers = int(workers)
     start, cpu = time.perf_counter(), time.process_time()
     gcps = read_gcps(gcp_file)
     read_s = time.perf_counter() - start
-    batch = orient_batch(gcps, _camera(), robust=True, report_folder=os.path.join(out, "reports"),
-                         opk_table=os.path.join(out, "opk.csv"))
+    executor = ProcessPoolExecutor(workers) if workers > 1 else None
+    try:
+        batch = orient_batch(gcps, _camera(), robust=True, report_folder=os.path.join(out, "reports"),
+                             opk_table=os.path.join(out, "opk.csv"), executor=executor)
+    finally:
+        if executor is not None:
+            executor.shutdown()
     wall, cpu = time.perf_counter() - start, time.process_time() - cpu
+    workers_usage = resource.getrusage(resource.RUSAGE_CHILDREN)
     files = len(os.listdir(os.path.join(out, "reports")))
-    return {"wall_s": wall, "cpu_s": cpu, "read_s": read_s, "photos": len(batch.images), "ok": len(batch.succeeded),
-            "files": files, "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0}
+    return {"wall_s": wall, "cpu_s": cpu + workers_usage.ru_utime + workers_usage.ru_stime, "read_s": read_s,
+            "photos": len(batch.images), "ok": len(batch.succeeded), "files": files, "workers": workers,
+            "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+            "worker_peak_rss_mb": workers_usage.ru_maxrss / 1024.0 if workers > 1 else 0.0}
 
 
 def _opencv_loop(xyz_list, pixel_list, camera):
@@ -211,6 +225,8 @@ def main():
     parser.add_argument("--out", default=os.path.join(HERE, "results", "archive.md"))
     parser.add_argument("--parts", nargs="+", choices=PARTS, default=list(PARTS),
                         help="the parts to run (default: all)")
+    parser.add_argument("--workers", type=int, default=2,
+                        help="processes for the end-to-end batch (a ProcessPoolExecutor; 1: no executor)")
     parser.add_argument("--child", nargs="+")
     parser.add_argument("--solve-only", action="store_true",
                         help="only the pure solve at each size (resect_many against OpenCV), printed as its table")
@@ -249,8 +265,13 @@ def main():
     e2e_lines = [
         "", "## End to end (one process per size: reading, geodesy, solve, JSON + HTML reports, summary, OPK table)",
         "",
-        "| photos | GCP rows | wall s | photos/s | CPU ms/photo | reading s | peak memory MB | files written | load |",
-        "|---|---|---|---|---|---|---|---|---|",
+        f"orient_batch on {args.workers} worker process{'es (a ProcessPoolExecutor, one BLAS thread each)' if args.workers > 1 else ' (no executor)'}; "
+        "CPU time counts the main process and the workers; peak memory is the main process's, and the largest "
+        "worker's beside it.",
+        "",
+        "| photos | GCP rows | wall s | photos/s | CPU ms/photo | reading s | peak memory MB | worker peak MB | "
+        "files written | load |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     solve_lines = _solve_header() if "solve" in args.parts else []
     per_size = {}
@@ -260,11 +281,13 @@ def main():
         out = os.path.join(work, f"out_{size}")
         os.makedirs(out)
         if "e2e" in args.parts:
-            e2e = _run_child("e2e", gcp_file, out)
+            # One BLAS thread per worker: the workers share the cores.
+            e2e = _run_child("e2e", gcp_file, out, str(args.workers), environment=dict(
+                os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1") if args.workers > 1 else None)
             per_size[size] = e2e
             e2e_lines.append(f"| {size} | {size * GCPS_PER_PHOTO} | {e2e['wall_s']:.1f} | {size / e2e['wall_s']:.0f} | "
                              f"{1e3 * e2e['cpu_s'] / size:.2f} | {e2e['read_s']:.1f} | {e2e['peak_rss_mb']:.0f} | "
-                             f"{e2e['files']} | {os.getloadavg()[0]:.1f} |")
+                             f"{e2e['worker_peak_rss_mb']:.0f} | {e2e['files']} | {os.getloadavg()[0]:.1f} |")
         shutil.rmtree(out)
         if "solve" in args.parts:
             solve_lines.append(_solve_row(work, size, gcp_file))
