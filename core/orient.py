@@ -142,9 +142,10 @@ def _prepare(gcps, camera, crs, dem, robust, threshold_px, initial_position, ima
     return _Photo(control, prior, hint, solve, dem, robust, initial_position)
 
 
-def _conclude(photo, result):
+def _conclude(photo, result, terms=None):
     """The :class:`OrientationResult` of the solver's ``result`` (or refusal) for ``photo``: the checks of the
-    pose in map terms, then the pose, its precision, footprint and check points on the map."""
+    pose in map terms, then the pose, its precision, footprint and check points on the map. ``terms``: the
+    pose's :class:`_MapTerms` when :func:`_map_terms_many` made them with other photos' (else made here)."""
     control = photo.control
     gcps, camera, crs, frame, local_xyz = control.gcps, control.camera, control.crs, control.frame, control.local_xyz
     warnings, robust, dem, prior, solve = control.warnings, photo.robust, photo.dem, photo.prior, dict(photo.solve)
@@ -162,12 +163,9 @@ def _conclude(photo, result):
         _refuse_ambiguous(gcps, control.photo, frame, result)
     camera = result.camera if result.camera is not None else camera
 
-    pose = _pose_in_map_terms(frame, result)
-    geographic = convergence = None
-    if not frame.is_local:
-        geographic = frame.to_wgs84(pose.position)
-        if frame.is_projected:
-            convergence = frame.meridian_convergence_deg(pose.position)
+    if terms is None:
+        terms = _map_terms_many([frame], [result])[0]
+    pose, geographic, convergence = terms.pose, terms.geographic, terms.convergence_deg
     # After to_wgs84, which may add a warning of its own to the frame's.
     warnings += list(frame.warnings) + list(result.warnings)
     threshold = getattr(result, "threshold_px", None)
@@ -199,7 +197,7 @@ def _conclude(photo, result):
         resection=result,
     )
     position_local = np.asarray(result.position, dtype=float)
-    orientation.ground_distance_m = _ground_distance(frame, position_local)
+    orientation.ground_distance_m = terms.ground_distance_m
     try:
         orientation.footprint = _footprint(orientation, frame, position_local, np.asarray(result.rotation, dtype=float),
                                            local_xyz, dem, warnings)
@@ -301,6 +299,7 @@ def orient_many(jobs, options):
         [photos[k].control.camera for k in batched], robust=options.get("robust", True),
         ids_list=[photos[k].control.gcps.ids for k in batched],
         pixel_sigma_px=[photos[k].solve["pixel_sigma_px"] for k in batched]))) if batched else {}
+    solved = {}
     for k, photo in photos.items():
         result = results.get(k)
         if result is None:
@@ -310,9 +309,16 @@ def orient_many(jobs, options):
                 result = refusal
         if isinstance(result, ResectionError) and not isinstance(result, ImplausiblePoseError):
             answers[k] = result
-            continue
+        else:
+            solved[k] = result
+    posed = [k for k, result in solved.items() if not isinstance(result, Exception)]
+    try:
+        terms = dict(zip(posed, _map_terms_many([photos[k].control.frame for k in posed], [solved[k] for k in posed])))
+    except ResectionError:  # one photo's geodesy fails: each photo's on its own, so that it costs that photo only
+        terms = {}
+    for k, result in solved.items():
         try:
-            answers[k] = _conclude(photo, result)
+            answers[k] = _conclude(photos[k], result, terms.get(k))
         except ResectionError as refusal:
             answers[k] = refusal
     return answers
@@ -455,6 +461,103 @@ def _pose_in_map_terms(frame, result):
     std[~np.isfinite(np.diag(covariance))] = np.nan
     return _MapPose(position, world_to_camera, world_to_camera_to_opk(world_to_camera), opk_enu_deg, covariance,
                     std, std_units)
+
+
+@dataclass
+class _MapTerms:
+    """A pose on the map: the :class:`_MapPose`, the camera's WGS 84 longitude, latitude and height (None
+    without a CRS), the meridian convergence at the camera (projected CRS) and the ground distance (m)."""
+
+    pose: _MapPose
+    geographic: object
+    convergence_deg: object
+    ground_distance_m: float
+
+
+def _map_terms_many(frames, results):
+    """:class:`_MapTerms` of many photos' poses (each in its own frame) as array operations over the photos,
+    with a few PROJ calls for all of them (:func:`~.geodesy.frames.camera_terms`): the same steps as
+    :func:`_pose_in_map_terms`, ``to_wgs84``, ``meridian_convergence_deg`` and :func:`_ground_distance`."""
+    from .geodesy.frames import camera_terms, polar_rotations
+
+    answers = [None] * len(frames)
+    mapped = [k for k, frame in enumerate(frames) if not frame.is_local]
+    for k in (k for k, frame in enumerate(frames) if frame.is_local):
+        position_local = np.asarray(results[k].position, dtype=float)
+        answers[k] = _MapTerms(_pose_in_map_terms(frames[k], results[k]), None, None,
+                               _ground_distance(frames[k], position_local))
+    if not mapped:
+        return answers
+    frames = [frames[k] for k in mapped]
+    results = [results[k] for k in mapped]
+    local = np.array([np.asarray(r.position, dtype=float) for r in results])
+    world_to_camera_local = np.array([np.asarray(r.rotation, dtype=float) for r in results])
+    covariance_local = np.array([np.asarray(r.covariance, dtype=float) for r in results])
+    opk_local = np.array([np.asarray(r.opk_deg, dtype=float) for r in results])
+    position, geographic_datum, local_jacobian, enu_to_local = camera_terms(frames, local)
+    projected = np.array([frame.is_projected for frame in frames])
+    grid_to_local = np.where(projected[:, None, None], polar_rotations(local_jacobian), enu_to_local)
+    position_jacobian = np.where(projected[:, None, None],
+                                 np.linalg.inv(np.where(projected[:, None, None], local_jacobian, np.eye(3))),
+                                 np.swapaxes(enu_to_local, 1, 2))
+    world_to_camera = world_to_camera_local @ grid_to_local
+    opk = world_to_camera_to_opk(world_to_camera)
+    opk_enu = world_to_camera_to_opk(world_to_camera_local @ enu_to_local)
+    jacobian = np.zeros((len(frames), 6, 6))
+    jacobian[:, :3, :3] = position_jacobian
+    jacobian[:, 3:, 3:] = _angle_jacobians(opk_local, grid_to_local)
+    covariance = jacobian @ covariance_local @ np.swapaxes(jacobian, 1, 2)
+    variances = np.diagonal(covariance, axis1=1, axis2=2)
+    std = np.sqrt(np.clip(variances, 0.0, None))
+    std[~np.isfinite(variances)] = np.nan
+    grid_north_enu = np.einsum("kji,kj->ki", enu_to_local, grid_to_local[:, :, 1])
+    convergence = np.degrees(np.arctan2(grid_north_enu[:, 0], grid_north_enu[:, 1]))
+    wgs84 = _to_wgs84_many(frames, position)
+    distance = np.empty(len(frames))
+    for indices in _by_crs(frames).values():
+        centroid = np.array([frames[i].origin_geographic for i in indices])
+        camera = geographic_datum[indices]
+        distance[indices] = _geodesic(frames[indices[0]]).inv(camera[:, 0], camera[:, 1], centroid[:, 0],
+                                                               centroid[:, 1])[2]
+    for j, k in enumerate(mapped):
+        units = ("CRS units along the grid axes at the camera; degrees (radians in the covariance)" if projected[j]
+                 else "metres east, north, up at the camera; degrees (radians in the covariance)")
+        pose = _MapPose(position[j], world_to_camera[j], opk[j], opk_enu[j], covariance[j], std[j], units)
+        answers[k] = _MapTerms(pose, wgs84[j], float(convergence[j]) if projected[j] else None, float(distance[j]))
+    return answers
+
+
+def _by_crs(frames):
+    """{CRS: [index of its frames]} (frames of one GCP list share their CRS object)."""
+    groups = {}
+    for index, frame in enumerate(frames):
+        groups.setdefault(id(frame.crs), []).append(index)
+    return groups
+
+
+def _to_wgs84_many(frames, map_xyz):
+    """Each frame's ``to_wgs84`` of its row of ``map_xyz``, one PROJ call per CRS; the warning it may add goes
+    to every frame of the CRS."""
+    out = np.empty_like(map_xyz)
+    for indices in _by_crs(frames).values():
+        first = frames[indices[0]]
+        before = list(first.warnings)
+        out[indices] = first.to_wgs84(map_xyz[indices])
+        added = [w for w in first.warnings if w not in before]
+        for i in indices[1:]:
+            frames[i].warnings.extend(w for w in added if w not in frames[i].warnings)
+    return out
+
+
+def _angle_jacobians(opk_local_deg, grid_to_local):
+    """d(reported OPK)/d(local OPK) (k, 3, 3) by central differences of each angle (as :func:`_map_jacobian`)."""
+    count = len(opk_local_deg)
+    step_deg = np.degrees(_ANGLE_STEP_RAD)
+    deltas = np.vstack([step_deg * np.eye(3), -step_deg * np.eye(3)])  # plus, then minus, per angle
+    shifted = (opk_local_deg[:, None, :] + deltas[None]).reshape(-1, 3)
+    turned = opk_to_world_to_camera(shifted) @ np.repeat(grid_to_local, 6, axis=0)
+    opk = world_to_camera_to_opk(turned).reshape(count, 6, 3)
+    return np.swapaxes(((opk[:, :3] - opk[:, 3:] + 180.0) % 360.0 - 180.0) / (2.0 * step_deg), 1, 2)
 
 
 def _check_pixels_inside(gcps, camera):

@@ -110,3 +110,45 @@ def test_a_shared_camera_is_in_every_streamed_report(tmp_path):
     for outcome in batch.succeeded:
         report = json.loads((tmp_path / "reports" / outcome.report_file).read_text(encoding="utf-8"))
         assert report["camera"]["focal_px"] == focal and report["camera"]["shared"]["photos"] == 8
+
+
+@pytest.mark.parametrize("crs", ["EPSG:32633", "EPSG:4326"], ids=["projected", "geographic"])
+def test_the_map_terms_of_a_chunk_are_each_frame_s_own(crs):
+    """The map terms made for a chunk's photos at once (a few PROJ calls for all) are those each photo's own
+    frame gives one by one: position, rotation, OPK, covariance, WGS 84 position, convergence, ground distance."""
+    import pyproj
+
+    from resection.core.geodesy.frames import LocalFrame
+    from resection.core.orient import _ground_distance, _map_terms_many, _pose_in_map_terms
+    from resection.core.solver.resect import resect
+    from synthetic import aerial_scene
+
+    rng = np.random.default_rng(31)
+    frames, results = [], []
+    to_map = pyproj.Transformer.from_crs("EPSG:32633", crs, always_xy=True)
+    for k in range(12):
+        camera, _, _, xyz, pixels, _ = aerial_scene(rng, n=10, noise_px=0.5)
+        xyz = xyz + [440000.0 + 10000.0 * k, 4100000.0 + 1500.0 * (k % 4), 300.0]
+        map_xyz = np.column_stack(to_map.transform(xyz[:, 0], xyz[:, 1], xyz[:, 2]))
+        frame = LocalFrame.at_centroid(crs, map_xyz)
+        frames.append(frame)
+        results.append(resect(frame.map_to_local(map_xyz), pixels, camera))
+    terms = _map_terms_many(frames, results)
+    for frame, result, got in zip(frames, results, terms):
+        pose = _pose_in_map_terms(frame, result)
+        scale = 1e-9 if crs == "EPSG:4326" else 1e-4  # degrees or metres: a tenth of a millimetre
+        assert np.allclose(got.pose.position, pose.position, rtol=0, atol=scale)
+        assert np.allclose(got.pose.world_to_camera, pose.world_to_camera, rtol=0, atol=1e-9)
+        assert np.allclose(got.pose.opk_deg, pose.opk_deg, rtol=0, atol=1e-7)
+        assert np.allclose(got.pose.opk_enu_deg, pose.opk_enu_deg, rtol=0, atol=1e-7)
+        assert np.allclose(got.pose.covariance, pose.covariance, rtol=1e-6, atol=1e-14)
+        assert np.allclose(got.pose.std, pose.std, rtol=1e-6, atol=1e-12)
+        assert got.pose.std_units == pose.std_units
+        assert np.allclose(got.geographic, frame.to_wgs84(pose.position), rtol=0, atol=1e-9)
+        if crs == "EPSG:32633":
+            assert got.convergence_deg == pytest.approx(frame.meridian_convergence_deg(pose.position), abs=1e-9)
+        else:
+            assert got.convergence_deg is None
+        assert got.ground_distance_m == pytest.approx(_ground_distance(frame, np.asarray(result.position)), abs=1e-6)
+    if crs == "EPSG:32633":  # photos away from the central meridian: real convergences, of both signs
+        assert max(t.convergence_deg for t in terms) > 0.1 and min(t.convergence_deg for t in terms) < -0.1

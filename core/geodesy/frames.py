@@ -560,3 +560,78 @@ def _inverse_flattening(ellipsoid):
         a, b = ellipsoid.semi_major_metre, ellipsoid.semi_minor_metre
         return a / (a - b) if a != b else 0.0
     return float(rf)
+
+
+def camera_terms(frames, local_xyz):
+    """What the map terms of many photos ask of their frames, as a few PROJ calls for all of them.
+
+    ``frames``: one :class:`LocalFrame` per photo, all with a CRS; ``local_xyz`` (k, 3): each photo's camera in
+    its frame. Returns ``(map_xyz, geographic, local_jacobian, enu_to_local)``: per photo what its frame's
+    :meth:`~LocalFrame.local_to_map`, :meth:`~LocalFrame.local_to_geographic` (k, 3), and at the camera's map
+    position :meth:`~LocalFrame.local_jacobian` and :meth:`~LocalFrame.enu_to_local` (k, 3, 3) give, by the
+    same steps (frames of different CRSs go in one group per CRS).
+    """
+    local_xyz = np.asarray(local_xyz, dtype=float).reshape(-1, 3)
+    out = [np.empty((len(frames), 3)), np.empty((len(frames), 3)), np.empty((len(frames), 3, 3)),
+           np.empty((len(frames), 3, 3))]
+    groups = {}
+    for index, frame in enumerate(frames):
+        key = (id(frame._map_to_geographic), id(frame._geographic_to_local._geocentric), frame.is_projected)
+        groups.setdefault(key, []).append(index)
+    for indices in groups.values():
+        for array, value in zip(out, _camera_terms_of_group([frames[i] for i in indices], local_xyz[indices])):
+            array[indices] = value
+    return tuple(out)
+
+
+def _camera_terms_of_group(frames, local_xyz):
+    """:func:`camera_terms` of frames sharing their CRS's transformers."""
+    first = frames[0]
+    geocentric, to_geographic = first._geographic_to_local._geocentric, first._map_to_geographic
+    origins = np.stack([f._geographic_to_local._origin for f in frames])
+    rotations = np.stack([f._geographic_to_local._rotation for f in frames])  # rows: east, north, up at the origin
+    count = len(frames)
+
+    def apply(transformer, xyz, direction="FORWARD"):
+        return LocalFrame._apply(transformer, xyz, direction)
+
+    def to_ecef(local, photo):  # local (m, 3) of the photos ``photo`` (m,): as _Topocentric's INVERSE
+        return np.einsum("mi,mij->mj", local, rotations[photo]) + origins[photo]
+
+    def to_local(ecef, photo):  # as _Topocentric's FORWARD
+        return np.einsum("mj,mij->mi", ecef - origins[photo], rotations[photo])
+
+    photos = np.arange(count)
+    geographic = apply(geocentric, to_ecef(local_xyz, photos), "INVERSE")
+    map_xyz = apply(to_geographic, geographic, "INVERSE")
+    # d(local)/d(map) by central differences, as LocalFrame._local_jacobian.
+    step = np.full(3, _GRID_STEP)
+    if not first.is_projected:
+        step[:2] = np.degrees(_GRID_STEP / first.semi_major_metre)
+    offsets = np.vstack([np.diag(step), -np.diag(step)])
+    points = (map_xyz[:, None, :] + offsets[None]).reshape(-1, 3)
+    sixfold = np.repeat(photos, 6)
+    local = to_local(apply(geocentric, apply(to_geographic, points)), sixfold).reshape(count, 6, 3)
+    jacobian = np.swapaxes((local[:, :3] - local[:, 3:]) / (2.0 * step[None, :, None]), 1, 2)
+    # East-north-up at the camera, as LocalFrame._enu_to_local: the local axes carried to the camera's frame.
+    at_camera = apply(to_geographic, map_xyz)
+    camera_ecef = apply(geocentric, at_camera)
+    lon, lat = np.radians(at_camera[:, 0]), np.radians(at_camera[:, 1])
+    camera_rotation = np.stack([
+        np.stack([-np.sin(lon), np.cos(lon), np.zeros_like(lon)], axis=-1),
+        np.stack([-np.sin(lat) * np.cos(lon), -np.sin(lat) * np.sin(lon), np.cos(lat)], axis=-1),
+        np.stack([np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat)], axis=-1),
+    ], axis=-2)
+    axes_local = np.tile(np.vstack([np.zeros(3), _AXIS_LENGTH * np.eye(3)]), (count, 1))
+    fourfold = np.repeat(photos, 4)
+    axes_ecef = apply(geocentric, apply(geocentric, to_ecef(axes_local, fourfold), "INVERSE"))
+    axes_at_camera = np.einsum("mj,mij->mi", axes_ecef - camera_ecef[fourfold], camera_rotation[fourfold])
+    axes_at_camera = axes_at_camera.reshape(count, 4, 3)
+    local_to_camera = np.swapaxes((axes_at_camera[:, 1:] - axes_at_camera[:, :1]) / _AXIS_LENGTH, 1, 2)
+    return map_xyz, geographic, jacobian, np.swapaxes(polar_rotations(local_to_camera), 1, 2)
+
+
+def polar_rotations(matrices):
+    """The rotations of the polar decompositions of (k, 3, 3) matrices (``scipy.linalg.polar``'s ``u``)."""
+    left, _, right = np.linalg.svd(matrices)
+    return left @ right
