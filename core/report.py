@@ -96,6 +96,21 @@ def _number(value):
     return value if math.isfinite(value) else None
 
 
+def _numbers(values):
+    """An array's values as (nested) lists of floats, NaN and inf as None."""
+    values = np.asarray(values, dtype=float)
+    listed = values.tolist()
+    if values.size and not np.all(np.isfinite(values)):
+        return _finite_or_none(listed)
+    return listed
+
+
+def _finite_or_none(listed):
+    if isinstance(listed, list):
+        return [_finite_or_none(v) for v in listed]
+    return listed if math.isfinite(listed) else None
+
+
 def _triple(values, names):
     return {name: _number(v) for name, v in zip(names, np.asarray(values, dtype=float).reshape(-1))}
 
@@ -179,20 +194,14 @@ class OrientationResult:
         """The report as JSON-ready builtins (NaN as null)."""
         std = np.asarray(self.std, dtype=float).copy()
         std_deg = np.concatenate([std[:3], np.degrees(std[3:])])
-        xyz = self.gcps.map_xyz
-        pixel = self.gcps.pixel_xy
+        pixel = _numbers(self.gcps.pixel_xy)
+        xyz = _numbers(self.gcps.map_xyz)
+        residuals = _numbers(np.asarray(self.residuals_px, dtype=float).reshape(-1, 2))
+        inliers = np.asarray(self.inliers, dtype=bool).tolist()
         gcps = [
-            {
-                "id": point.id,
-                "col": _number(pixel[i, 0]),
-                "row": _number(pixel[i, 1]),
-                "x": _number(xyz[i, 0]),
-                "y": _number(xyz[i, 1]),
-                "z": _number(xyz[i, 2]),
-                "residual_px": [_number(v) for v in self.residuals_px[i]],
-                "inlier": bool(self.inliers[i]),
-            }
-            for i, point in enumerate(self.gcps.points)
+            {"id": point.id, "col": col_row[0], "row": col_row[1], "x": map_xyz[0], "y": map_xyz[1], "z": map_xyz[2],
+             "residual_px": residual, "inlier": inlier}
+            for point, col_row, map_xyz, residual, inlier in zip(self.gcps.points, pixel, xyz, residuals, inliers)
         ]
         for entry, extra in zip(gcps, self._gcp_statistics()):
             entry.update(extra)
@@ -310,26 +319,23 @@ class OrientationResult:
         local = self.frame.map_to_local(self.gcps.map_xyz) if self.frame is not None else self.gcps.map_xyz
         rays = self.camera.pixel_to_ray(self.gcps.pixel_xy) @ rotation
         object_sigma = result.object_sigma if result.object_sigma is not None else np.zeros((n, 3))
-        entries = []
-        for i in range(n):
-            ground = [None, None]
-            if abs(rays[i, 2]) > 1e-12:
-                t = (local[i, 2] - position[2]) / rays[i, 2]
-                if t > 0:
-                    ground = [_number(v) for v in (position + t * rays[i] - local[i])[:2]]
-            entries.append({
-                "sigma_px": _number(result.pixel_sigma_px[i]),
-                "sigma_xy_m": _number(object_sigma[i, 0]),
-                "sigma_z_m": _number(object_sigma[i, 2]),
-                "redundancy": _number(result.redundancy[i]),
-                "standardised_residual": [_number(v) for v in result.standardised_residuals[i]],
-                "test_value": _number(result.test_values[i]),
-                "critical_value": _number(result.critical_values[i]),
-                "decision": result.decisions[i] if i < len(result.decisions) else None,
-                "residual_ground_m": ground,
-                "ground_correction_m": [_number(v) for v in result.ground_corrections[i]],
-            })
-        return entries
+        # The observed ray cast to the GCP's height, where it reaches it in front of the camera.
+        level = np.abs(rays[:, 2]) <= 1e-12
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (local[:, 2] - position[2]) / np.where(level, 1.0, rays[:, 2])
+        hits = ~level & (t > 0)
+        grounds = _numbers((position + t[:, None] * rays - local)[:, :2])
+        decisions = list(result.decisions[:n]) + [None] * (n - len(result.decisions[:n]))
+        columns = zip(_numbers(result.pixel_sigma_px), _numbers(object_sigma[:, 0]), _numbers(object_sigma[:, 2]),
+                      _numbers(result.redundancy), _numbers(np.asarray(result.standardised_residuals, dtype=float)),
+                      _numbers(result.test_values), _numbers(result.critical_values), decisions, grounds,
+                      hits.tolist(), _numbers(np.asarray(result.ground_corrections, dtype=float)))
+        return [{
+            "sigma_px": sigma_px, "sigma_xy_m": sigma_xy, "sigma_z_m": sigma_z, "redundancy": redundancy,
+            "standardised_residual": standardised, "test_value": test, "critical_value": critical,
+            "decision": decision, "residual_ground_m": ground if hit else [None, None], "ground_correction_m": correction,
+        } for (sigma_px, sigma_xy, sigma_z, redundancy, standardised, test, critical, decision, ground, hit,
+               correction) in columns]
 
     def to_json(self, indent=2):
         return to_json(self.to_dict(), indent=indent)
