@@ -83,3 +83,18 @@ def test_inlier_arrows_are_their_residuals_exaggerated_by_the_stated_scale(repor
     for x, y, x2, y2, _, label, _ in drawn:
         gcp = next(g for g in report["gcps"] if g["inlier"] and g["id"] == label)
         assert math.hypot(x2 - x, y2 - y) == pytest.approx(math.hypot(*gcp["residual_px"]) * scale * factor, abs=0.2)
+
+
+def test_the_templates_fill_as_string_template_does():
+    from string import Template
+
+    from resection.core.products.html_report import FilledTemplate, load_templates
+
+    text = "a {brace} $name, ${other}s cost $$5 }{ $name"
+    values = {"name": "x{0}", "other": "y", "unused": 1}
+    assert FilledTemplate(text).substitute(**values) == Template(text).substitute(**values) == \
+        "a {brace} x{0}, ys cost $5 }{ x{0}"
+    with pytest.raises(KeyError):
+        FilledTemplate(text).substitute(name="x")
+    page, blocks = load_templates()
+    assert "gcp_row" in blocks and "$" not in page._pattern.replace("$$", "")

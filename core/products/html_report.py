@@ -2,7 +2,9 @@
 
 The page and every repeated piece (table rows, SVG arrows, ticks) are templates kept as data in
 ``resources/report/report.html``: the page, followed by ``<!-- block NAME -->...<!-- end NAME -->``
-pieces; this module only computes coordinates and fills them with :class:`string.Template`.
+pieces; this module only computes coordinates and fills them. The templates are written in
+:class:`string.Template`'s syntax (``$name``, ``${name}``, ``$$``) and filled by :class:`FilledTemplate`,
+which turns each into a ``str.format`` pattern once when the file is read (a report has a hundred rows).
 The core writes it beside the JSON report (orientimage, orientbatch, and Python scripts alike).
 """
 
@@ -29,11 +31,32 @@ CAMERA_LABELS = {
 }
 
 
+class FilledTemplate:
+    """A :class:`string.Template` text filled by ``str.format_map``: ``substitute(**values)`` gives what
+    ``Template(text).substitute(**values)`` gives (a missing name raises KeyError), at a fraction of the cost."""
+
+    def __init__(self, text):
+        self.template = text
+        pieces, last = [], 0
+        for match in Template.pattern.finditer(text):
+            escaped, named, braced, invalid = match.group("escaped", "named", "braced", "invalid")
+            if invalid is not None:
+                raise ValueError(f"Invalid placeholder in the report template: {text[match.start():match.start() + 20]!r}")
+            pieces.append(text[last:match.start()].replace("{", "{{").replace("}", "}}"))
+            pieces.append("$" if escaped is not None else "{" + (named or braced) + "}")
+            last = match.end()
+        pieces.append(text[last:].replace("{", "{{").replace("}", "}}"))
+        self._pattern = "".join(pieces)
+
+    def substitute(self, **values):
+        return self._pattern.format_map(values)
+
+
 def load_templates(path=TEMPLATE_PATH):
-    """``(page, {block name: Template})`` from the template file."""
+    """``(page, {block name: FilledTemplate})`` from the template file."""
     text = Path(path).read_text(encoding="utf-8")
-    blocks = {name: Template(body) for name, body in _BLOCK.findall(text)}
-    return Template(_BLOCK.sub("", text)), blocks
+    blocks = {name: FilledTemplate(body) for name, body in _BLOCK.findall(text)}
+    return FilledTemplate(_BLOCK.sub("", text)), blocks
 
 
 def _fmt(value, digits=3):
