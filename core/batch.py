@@ -11,9 +11,12 @@ and the result holds the photos finished so far only.
 With ``report_folder`` the outputs stream: each photo's ``<photo>.json`` and ``<photo>.html`` are written as
 its chunk finishes, and its outcome keeps a lean summary (:data:`LEAN_KEYS`) with the report's file name
 instead of the whole report; ``summary.csv`` and the omega/phi/kappa table are written at the end from those
-summaries. Memory then holds the GCP list, one lean summary per photo and the chunks in flight, whatever the
-number of photos. The folder's journal (:data:`JOURNAL`, one line per photo finished, appended after its
-reports are in place) makes a rerun into the same folder with the same inputs resume: the chunks whose
+summaries. Memory then holds the GCP list as read, one lean summary per photo and the chunks in flight:
+each chunk's GCP subsets are built when the chunk is handed out, one chunk at a time here, at most
+:func:`chunks_in_flight` on an executor (two per worker and two more), so that no photo's control is held
+before or after its chunk. The folder's journal (:data:`JOURNAL`, one line per photo finished, appended
+after its reports are in place) makes a rerun into the same folder with the same inputs (the input files
+matched by their content, see :func:`_fingerprint`) resume: the chunks whose
 photos the journal lists (with their reports on disk) are not run again, the others are, and the outputs
 are the same, byte for byte, as those of a run never interrupted. A line cut short by a kill is not taken
 as done, and a report is only ever written whole (a temporary file, then a rename).

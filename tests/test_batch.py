@@ -152,3 +152,37 @@ def test_the_map_terms_of_a_chunk_are_each_frame_s_own(crs):
         assert got.ground_distance_m == pytest.approx(_ground_distance(frame, np.asarray(result.position)), abs=1e-6)
     if crs == "EPSG:32633":  # photos away from the central meridian: real convergences, of both signs
         assert max(t.convergence_deg for t in terms) > 0.1 and min(t.convergence_deg for t in terms) < -0.1
+
+
+def test_an_executor_is_handed_a_few_chunks_at_a_time():
+    """Chunks go to an executor as earlier ones finish, at most chunks_in_flight at once (two per worker and
+    two more), so that the photos' GCP subsets are not all held at once; the outcomes keep the list's order."""
+    import threading
+    from concurrent.futures import ThreadPoolExecutor
+
+    from resection.core.batch import chunks_in_flight
+
+    class CountingPool(ThreadPoolExecutor):
+        def __init__(self):
+            super().__init__(max_workers=1)
+            self.lock, self.pending, self.most = threading.Lock(), 0, 0
+
+        def submit(self, fn, *args):
+            with self.lock:
+                self.pending += 1
+                self.most = max(self.most, self.pending)
+            future = super().submit(fn, *args)
+            future.add_done_callback(self._done)
+            return future
+
+        def _done(self, _):
+            with self.lock:
+                self.pending -= 1
+
+    rng = np.random.default_rng(8)
+    gcps, _ = _survey(rng, Camera(4000, 3000, 3500.0), photos=40)
+    with CountingPool() as pool:
+        batch = orient_batch(gcps, Camera(4000, 3000, 3500.0), executor=pool)
+    assert chunks_in_flight(pool) == 4
+    assert 1 <= pool.most <= 4  # 40 chunks of one photo, never more than four of them submitted
+    assert [o.image for o in batch.outcomes] == gcps.images and len(batch.succeeded) == 40
