@@ -27,7 +27,7 @@ from .priors import local_arguments as local_prior_arguments
 from .priors import report as prior_report
 from .priors import resolve as resolve_priors
 from .report import OrientationResult
-from .solver.plausibility import BETTER_FIT, suspicious
+from .solver.plausibility import BETTER_FIT, suspicious, worth_diagnosing
 from .solver.resect import resect
 from .solver.robust import MIN_POINTS
 from .statistics import check_ids, check_point_errors, gcp_weights, split_checks
@@ -153,7 +153,8 @@ def _conclude(photo, result, terms=None):
         _refuse_if_axes_swapped(gcps, camera, crs, solve, result)
     if isinstance(result, Exception):
         raise result
-    if suspicious(result):
+    # The swapped order is tried only for a misfit noise cannot explain (as resect's other diagnoses are).
+    if worth_diagnosing(result):
         if result.calibration is not None:  # the swapped order is fitted with the camera model chosen
             solve["calibrate"] = result.calibration["model"] if result.calibration["estimated"] else None
         _refuse_if_axes_swapped(gcps, camera, crs, solve, None, result)

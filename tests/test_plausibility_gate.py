@@ -1,6 +1,8 @@
 """The diagnoses of a poor fit (a mirrored re-solve, a focal-length search) run only for a misfit that noise
 cannot explain; a fit failing the 5 % global test at the true noise keeps its warning without them."""
 
+import importlib
+
 import numpy as np
 import pytest
 from scipy.stats import chi2
@@ -91,3 +93,29 @@ def test_a_misfit_carried_by_one_gcp_is_not_diagnosed(diagnoses):
     with pytest.raises(ImplausiblePoseError):
         resect(xyz, mirrored, camera, robust=False)
     assert diagnoses[:2] == ["mirrored_fit", "focal_estimate"]
+
+
+def test_orient_tries_the_swapped_axis_order_only_beyond_the_gate(monkeypatch):
+    """orient's own diagnosis (the GCPs' x and y exchanged, a second resect) is gated as resect's are: a fit
+    failing the 5 % test by chance is solved once and keeps its warning."""
+    from resection.core import GcpSet, GroundControlPoint, orient
+    orient_module = importlib.import_module("resection.core.orient")
+
+    camera, xyz, pixels = _noise_only_failure()
+    # The scene on a UTM 33N grid (metres near the central meridian, where grid and ground agree to 4e-4).
+    points = [GroundControlPoint(str(i + 1), 500000.0 + x, 5000000.0 + y, z, col, row, "photo.jpg")
+              for i, ((x, y, z), (col, row)) in enumerate(zip(xyz, pixels))]
+    gcps = GcpSet(points, "EPSG:32633", source="gcps.csv")
+    solves = []
+    original = orient_module.resect
+
+    def recorded(*args, **kwargs):
+        solves.append(1)
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr(orient_module, "resect", recorded)
+    result = orient(gcps, camera, image="photo.jpg", robust=True)
+    assert plausibility.suspicious(result.resection)  # fails the 5 % test
+    assert not plausibility.worth_diagnosing(result.resection)
+    assert len(solves) == 1
+    assert any(w.startswith(MISFIT_WARNING) for w in result.warnings)
