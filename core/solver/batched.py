@@ -60,14 +60,13 @@ class InnerProductMany:
     stops: list  # per photo, why it stopped
 
 
-def _pair_residuals(positions, points_a, points_b, cos_theta, weight):
-    residual, jacobian = pair_residuals(positions, points_a, points_b, cos_theta)
-    return residual * weight, jacobian * weight[..., None]
-
-
 def inner_product_many(object_xyz, rays, starts, mask, max_iterations=200, tolerance=1e-10):
     """:func:`.inner_product.solve_position` from one start per photo (P, 3), over every pair of GCPs that
-    ``mask`` keeps (n <= :data:`.inner_product.ALL_PAIRS_UP_TO`, where the single-photo solver uses all pairs)."""
+    ``mask`` keeps (n <= :data:`.inner_product.ALL_PAIRS_UP_TO`, where the single-photo solver uses all pairs).
+
+    Every photo still iterating either takes a step or stops in each iteration, so all of them are at the
+    same iteration count: their arrays are held compacted (the photos that stopped dropped), and the loop
+    gathers nothing while none stops."""
     count, n = mask.shape
     first, second = np.triu_indices(n, k=1)
     weight = (mask[:, first] & mask[:, second]).astype(float)
@@ -75,70 +74,83 @@ def inner_product_many(object_xyz, rays, starts, mask, max_iterations=200, toler
     points_a, points_b = object_xyz[:, first], object_xyz[:, second]
     cos_theta = np.einsum("pmi,pmi->pm", rays[:, first], rays[:, second])
     position = np.array(starts, dtype=float)
-    residual, jacobian = _pair_residuals(position, points_a, points_b, cos_theta, weight)
+    residual, jacobian = pair_residuals(position, points_a, points_b, cos_theta, weight)
     cost = np.einsum("pm,pm->p", residual, residual)
     history = np.full((count, max_iterations + 1), np.nan)
     history[:, 0] = np.sum(np.abs(residual), axis=1) / pairs
+    final_position = position.copy()
     iterations = np.zeros(count, int)
     converged = np.zeros(count, bool)
     stop = np.full(count, _LIMIT)
-    active = np.ones(count, bool)
-    for _ in range(max_iterations):
-        rows = np.flatnonzero(active)
+    # The photos still iterating (``rows``) and their arrays, in one list so that they are compacted together.
+    rows = np.arange(count)
+    state = [rows, position, residual, jacobian, cost, points_a, points_b, cos_theta, weight, pairs]
+    halvings = 0.5 ** np.arange(1, MAX_HALVINGS)
+    identity = np.eye(3)
+    for iteration in range(1, max_iterations + 1):
+        rows, position, residual, jacobian, cost, points_a, points_b, cos_theta, weight, pairs = state
         if not rows.size:
             break
-        normal = np.einsum("pmi,pmj->pij", jacobian[rows], jacobian[rows])
-        trace = np.trace(normal, axis1=1, axis2=2)
+        normal = np.einsum("pmi,pmj->pij", jacobian, jacobian)
+        trace = np.einsum("pii->p", normal)
         singular = trace == 0  # the single-photo solve raises on exactly these
-        stop[rows[singular]] = _SINGULAR
-        active[rows[singular]] = False
-        rows, normal, trace = rows[~singular], normal[~singular], trace[~singular]
-        if not rows.size:
-            break
-        step = _solve(normal + 1e-14 * trace[:, None, None] * np.eye(3),
-                      -np.einsum("pmi,pm->pi", jacobian[rows], residual[rows]))
-        pending = np.ones(len(rows), bool)
-        trial_position = np.empty((len(rows), 3))
-        trial_residual = np.empty((len(rows), residual.shape[1]))
-        trial_jacobian = np.empty((len(rows), residual.shape[1], 3))
-        trial_cost = np.empty(len(rows))
-        # The full step first (most photos take it), then the remaining halvings of the others all at once:
-        # the first halving that descends is the one taken, as the single-photo loop takes it.
-        for factors in (np.ones(1), 0.5 ** np.arange(1, MAX_HALVINGS)):
-            try_rows = np.flatnonzero(pending)
-            if not try_rows.size:
+        if singular.any():
+            final_position[rows[singular]], stop[rows[singular]] = position[singular], _SINGULAR
+            state = [values[~singular] for values in state]
+            rows, position, residual, jacobian, cost, points_a, points_b, cos_theta, weight, pairs = state
+            normal, trace = normal[~singular], trace[~singular]
+            if not rows.size:
                 break
-            photos = np.repeat(rows[try_rows], len(factors))
-            steps = (step[try_rows][:, None, :] * factors[:, None]).reshape(-1, 3)
-            position_k = position[photos] + steps
-            residual_k, jacobian_k = _pair_residuals(position_k, points_a[photos], points_b[photos],
-                                                     cos_theta[photos], weight[photos])
-            cost_k = np.einsum("pm,pm->p", residual_k, residual_k)
-            accept = ((cost_k <= cost[photos]) | ~np.isfinite(cost[photos])).reshape(len(try_rows), -1)
-            first = np.argmax(accept, axis=1)
-            found = accept[np.arange(len(try_rows)), first]
-            chosen = (np.arange(len(try_rows)) * len(factors) + first)[found]
-            taken = try_rows[found]
-            trial_position[taken], trial_residual[taken] = position_k[chosen], residual_k[chosen]
-            trial_jacobian[taken], trial_cost[taken] = jacobian_k[chosen], cost_k[chosen]
-            step[taken] = steps[chosen]
-            pending[taken] = False
-        stationary = rows[pending]
-        converged[stationary], stop[stationary], active[stationary] = True, _STATIONARY, False
-        moved = ~pending
-        photos = rows[moved]
-        decrease = (cost[photos] - trial_cost[moved]) / np.maximum(cost[photos], 1e-300)
-        position[photos], residual[photos] = trial_position[moved], trial_residual[moved]
-        jacobian[photos], cost[photos] = trial_jacobian[moved], trial_cost[moved]
-        iterations[photos] += 1
-        history[photos, iterations[photos]] = np.sum(np.abs(residual[photos]), axis=1) / pairs[photos]
-        step_length = np.sqrt(np.einsum("pi,pi->p", step[moved], step[moved]))
-        negligible = step_length <= tolerance * (1.0 + np.sqrt(np.einsum("pi,pi->p", position[photos],
-                                                                          position[photos])))
+        step = _solve(normal + (1e-14 * trace)[:, None, None] * identity, -np.einsum("pmi,pm->pi", jacobian, residual))
+        trial = position + step
+        trial_residual, trial_jacobian = pair_residuals(trial, points_a, points_b, cos_theta, weight)
+        trial_cost = np.einsum("pm,pm->p", trial_residual, trial_residual)
+        unbounded = ~np.isfinite(cost)
+        moved = (trial_cost <= cost) | unbounded
+        if not moved.all():
+            # The full step rose: all remaining halvings of those photos' steps at once (L photos x H
+            # halvings), the first that descends taken, as the single-photo loop takes it.
+            late = np.flatnonzero(~moved)
+            steps = step[late][:, None, :] * halvings[:, None]
+            position_k = position[late][:, None, :] + steps
+            residual_k, jacobian_k = pair_residuals(position_k, points_a[late][:, None], points_b[late][:, None],
+                                                     cos_theta[late][:, None], weight[late][:, None])
+            cost_k = np.einsum("phm,phm->ph", residual_k, residual_k)
+            accept = (cost_k <= cost[late][:, None]) | unbounded[late][:, None]
+            chosen = np.argmax(accept, axis=1)
+            found = accept[np.arange(len(late)), chosen]
+            taken, chosen = late[found], chosen[found]
+            picked = np.flatnonzero(found)
+            step[taken], trial[taken] = steps[picked, chosen], position_k[picked, chosen]
+            trial_residual[taken], trial_jacobian[taken] = residual_k[picked, chosen], jacobian_k[picked, chosen]
+            trial_cost[taken] = cost_k[picked, chosen]
+            moved[taken] = True
+        if not moved.all():
+            # No descent along the Gauss-Newton direction even after all halvings: stationary to working precision.
+            stationary = ~moved
+            finished = rows[stationary]
+            final_position[finished] = position[stationary]
+            converged[finished], stop[finished] = True, _STATIONARY
+            rows, cost, step, pairs = rows[moved], cost[moved], step[moved], pairs[moved]
+            trial, trial_residual, trial_jacobian = trial[moved], trial_residual[moved], trial_jacobian[moved]
+            trial_cost = trial_cost[moved]
+            points_a, points_b, cos_theta, weight = points_a[moved], points_b[moved], cos_theta[moved], weight[moved]
+        decrease = (cost - trial_cost) / np.maximum(cost, 1e-300)
+        iterations[rows] = iteration
+        history[rows, iteration] = np.sum(np.abs(trial_residual), axis=1) / pairs
+        step_length = np.sqrt(np.einsum("pi,pi->p", step, step))
+        negligible = step_length <= tolerance * (1.0 + np.sqrt(np.einsum("pi,pi->p", trial, trial)))
         slow = ~negligible & (decrease < RELATIVE_DECREASE)
-        converged[photos[negligible]], stop[photos[negligible]] = True, _NEGLIGIBLE
-        stop[photos[slow]] = _SLOW
-        active[photos[negligible | slow]] = False
+        state = [rows, trial, trial_residual, trial_jacobian, trial_cost, points_a, points_b, cos_theta, weight, pairs]
+        done = negligible | slow
+        if done.any():
+            final_position[rows[done]] = trial[done]
+            converged[rows[negligible]], stop[rows[negligible]] = True, _NEGLIGIBLE
+            stop[rows[slow]] = _SLOW
+            state = [values[~done] for values in state]
+    rows, position = state[0], state[1]
+    final_position[rows] = position  # at the iteration limit
+    position = final_position
     spread = np.sum(mask * np.sum((object_xyz - position[:, None]) ** 2, axis=2), axis=1) / np.maximum(
         mask.sum(axis=1), 1)
     last = history[np.arange(count), iterations]

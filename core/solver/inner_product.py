@@ -57,9 +57,10 @@ def point_pairs(n, seed=0):
     return first, second
 
 
-def pair_residuals(position, points_a, points_b, cos_theta):
+def pair_residuals(position, points_a, points_b, cos_theta, weight=None):
     """F_ab at a camera position (3,): residuals (m,) and their Jacobian (m, 3); batched over leading axes
-    too (positions (P, 3), points (P, m, 3), cosines (P, m))."""
+    too (positions (P, 3), points (P, m, 3), cosines (P, m)). ``weight`` (0 or 1 per pair, as the cosines)
+    multiplies both: a pair of weight 0 drops out of the normal equations."""
     position = np.asarray(position)[..., None, :]
     to_a = points_a - position
     to_b = points_b - position
@@ -67,11 +68,17 @@ def pair_residuals(position, points_a, points_b, cos_theta):
     length_b = np.sqrt(np.einsum("...i,...i->...", to_b, to_b))
     residual = np.einsum("...i,...i->...", to_a, to_b) - length_a * length_b * cos_theta
     # dL_a/dC L_b = -(P_a - C) L_b / L_a; a camera exactly on a point contributes no gradient.
-    ratio_ba = np.divide(length_b, length_a, out=np.zeros_like(length_a), where=length_a > 0)
-    ratio_ab = np.divide(length_a, length_b, out=np.zeros_like(length_b), where=length_b > 0)
-    jacobian = (2 * position - (points_a + points_b)) + cos_theta[..., None] * (
-        to_a * ratio_ba[..., None] + to_b * ratio_ab[..., None]
-    )
+    ratio_ba = np.divide(length_b, length_a, out=np.zeros(length_a.shape), where=length_a > 0)
+    ratio_ab = np.divide(length_a, length_b, out=np.zeros(length_b.shape), where=length_b > 0)
+    # (2 C - (P_a + P_b)) + cos(theta) ((P_a - C) L_b / L_a + (P_b - C) L_a / L_b), in place.
+    along = np.multiply(to_a, ratio_ba[..., None], out=to_a)
+    along += np.multiply(to_b, ratio_ab[..., None], out=to_b)
+    along *= cos_theta[..., None]
+    jacobian = 2 * position - (points_a + points_b)
+    jacobian += along
+    if weight is not None:
+        residual *= weight
+        jacobian *= weight[..., None]
     return residual, jacobian
 
 
