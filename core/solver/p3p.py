@@ -199,15 +199,22 @@ def absolute_orientation(world_points, camera_points):
     return position, rotation
 
 
+def _cross(a, b):
+    """np.cross of (..., 3) arrays, the same products, without its axis handling (twice as fast here)."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
 def _triad(points):
     """Orthonormal frames (..., 3, 3), as columns, of triangles (..., 3 points, 3): the first edge, the
     normal, and their cross product."""
     first = points[..., 1, :] - points[..., 0, :]
-    normal = np.cross(first, points[..., 2, :] - points[..., 0, :])
+    normal = _cross(first, points[..., 2, :] - points[..., 0, :])
     with np.errstate(invalid="ignore", divide="ignore"):
         first = first / np.linalg.norm(first, axis=-1, keepdims=True)
         normal = normal / np.linalg.norm(normal, axis=-1, keepdims=True)
-    return np.stack([first, np.cross(normal, first), normal], axis=-1)
+    return np.stack([first, _cross(normal, first), normal], axis=-1)
 
 
 def triangle_orientation(world_points, camera_points):
