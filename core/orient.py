@@ -479,7 +479,7 @@ def _map_terms_many(frames, results):
     """:class:`_MapTerms` of many photos' poses (each in its own frame) as array operations over the photos,
     with a few PROJ calls for all of them (:func:`~.geodesy.frames.camera_terms`): the same steps as
     :func:`_pose_in_map_terms`, ``to_wgs84``, ``meridian_convergence_deg`` and :func:`_ground_distance`."""
-    from .geodesy.frames import camera_terms, polar_rotations
+    from .geodesy.frames import camera_terms, geodesic_distances, polar_rotations
 
     answers = [None] * len(frames)
     mapped = [k for k, frame in enumerate(frames) if not frame.is_local]
@@ -518,8 +518,8 @@ def _map_terms_many(frames, results):
     for indices in _by_crs(frames).values():
         centroid = np.array([frames[i].origin_geographic for i in indices])
         camera = geographic_datum[indices]
-        distance[indices] = _geodesic(frames[indices[0]]).inv(camera[:, 0], camera[:, 1], centroid[:, 0],
-                                                               centroid[:, 1])[2]
+        distance[indices] = geodesic_distances(_geodesic(frames[indices[0]]), camera[:, 0], camera[:, 1],
+                                               centroid[:, 0], centroid[:, 1])
     for j, k in enumerate(mapped):
         units = ("CRS units along the grid axes at the camera; degrees (radians in the covariance)" if projected[j]
                  else "metres east, north, up at the camera; degrees (radians in the covariance)")

@@ -230,6 +230,15 @@ def transform_arrays(transformer, *coords, direction="FORWARD"):
         return tuple(np.full(arrays[0].shape, v, dtype=float) for v in out)
     return tuple(np.asarray(v, dtype=float) for v in transformer.transform(*arrays, direction=direction))
 
+def geodesic_distances(geod, lon1, lat1, lon2, lat2):
+    """The geodesic distances (metres, (n,)) from (lon1, lat1) to (lon2, lat2) (degrees, (n,) each) by ``geod``
+    (a ``pyproj.Geod``); one pair goes as floats, for the reason :func:`transform_arrays` gives."""
+    arrays = [np.asarray(c, dtype=float).reshape(-1) for c in (lon1, lat1, lon2, lat2)]
+    if arrays[0].size == 1:
+        return np.array([geod.inv(*(float(a[0]) for a in arrays))[2]])
+    return np.asarray(geod.inv(*arrays)[2], dtype=float)
+
+
 class LocalFrame:
     """A topocentric east-north-up frame (metres) at ``origin_map_xyz``, with the transforms to and from a CRS.
 
