@@ -119,3 +119,29 @@ def test_orient_tries_the_swapped_axis_order_only_beyond_the_gate(monkeypatch):
     assert not plausibility.worth_diagnosing(result.resection)
     assert len(solves) == 1
     assert any(w.startswith(MISFIT_WARNING) for w in result.warnings)
+
+
+@pytest.mark.parametrize("n, robust", [(5, False), (6, False), (5, True), (8, True)])
+def test_with_few_gcps_the_gate_refuses_every_mirrored_photo_the_diagnoses_would(n, robust, monkeypatch):
+    """With few GCPs the others can fit a mirrored photo at the noise once its worst GCP is left out: the gate
+    must not take that GCP as the misfit's carrier there, so every mirrored photo the ungated diagnoses
+    refuse as mirrored is refused as mirrored with the gate too."""
+
+    def causes():
+        found = []
+        for seed in range(20):
+            rng = np.random.default_rng(seed)
+            camera, _, _, xyz, pixels, _ = aerial_scene(rng, n=n, noise_px=1.0)
+            mirrored = np.column_stack([pixels[:, 0], 2 * camera.cy - pixels[:, 1]])
+            try:
+                resect(xyz, mirrored, camera, robust=robust)
+                found.append(None)
+            except ImplausiblePoseError as refusal:
+                found.append(refusal.cause)
+        return found
+
+    gated = causes()
+    monkeypatch.setattr(plausibility, "worth_diagnosing", plausibility.suspicious)
+    ungated = causes()
+    assert gated == ungated
+    assert gated.count("mirrored") >= 15

@@ -36,6 +36,9 @@ FOCAL_SEARCH = 30.0  # searched from 1/30 to 30 times the given focal length
 # it; at the true noise a fit fails the 5 % test one time in forty, and would otherwise pay a mirrored
 # re-solve and a focal-length search for nothing. Such a fit keeps its warning.
 DIAGNOSIS_ALPHA = 1e-6
+# The worst GCP is taken as the misfit's carrier (no diagnosis) only when this many degrees of freedom remain
+# without it.
+WORST_GCP_MIN_DOF = 12
 UNUSABLE = 1e300  # the cost of a focal length with no converged pose in front of the camera
 
 
@@ -47,21 +50,29 @@ def suspicious(result):
 
 def worth_diagnosing(result):
     """Whether another model of the photo (mirrored, another focal length) may be the cause of the misfit: the
-    fit fails the global test even at :data:`DIAGNOSIS_ALPHA`, and still does without its worst GCP. (When one
-    GCP carries the misfit, a blunder kept, the others fit the camera model at the noise: no other model of
-    the whole photo could fit them better.)"""
+    fit fails the global test even at :data:`DIAGNOSIS_ALPHA`, and, where at least :data:`WORST_GCP_MIN_DOF`
+    degrees of freedom remain without its worst GCP and that GCP fails its blunder test, still does without
+    it. (When one GCP carries the misfit, a blunder kept, the many others fit the camera model at the noise:
+    no other model of the whole photo could fit them better.)"""
     if not (result.dof > 0 and np.isfinite(result.variance_factor)):
         return False
     if result.variance_factor <= _diagnosis_bound(result.dof, result.global_bounds[1]):
         return False
-    tests = np.asarray(result.test_values, dtype=float)[np.asarray(result.inliers, dtype=bool)]
-    tests = tests[np.isfinite(tests)]
     remaining = result.dof - 2
-    if not (tests.size and remaining > 0):
+    # Only with ample redundancy, and only for a worst GCP its own blunder test flags: with few GCPs the
+    # others can fit a wrong model (a mirrored photo) at the noise.
+    if remaining < WORST_GCP_MIN_DOF or result.test_values is None or result.critical_values is None:
+        return True
+    inliers = np.asarray(result.inliers, dtype=bool)
+    tests = np.asarray(result.test_values, dtype=float)[inliers]
+    critical = np.asarray(result.critical_values, dtype=float)[inliers]
+    tests = np.where(np.isfinite(tests), tests, -np.inf)
+    worst = int(np.argmax(tests)) if tests.size else None
+    if worst is None or not tests[worst] > critical[worst]:
         return True
     # The variance factor without GCP i from its test value F_i = (q_i / 2) / ((Omega - q_i) / (dof - 2)):
     # Omega / (dof - 2 + 2 F_i), least for the largest F_i.
-    without_worst = result.variance_factor * result.dof / (remaining + 2.0 * float(np.max(tests)))
+    without_worst = result.variance_factor * result.dof / (remaining + 2.0 * float(tests[worst]))
     return bool(without_worst > _diagnosis_bound(remaining, 0.0))
 
 
