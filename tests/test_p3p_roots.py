@@ -36,8 +36,6 @@ def test_quartic_roots_simple_and_double_at_least_as_accurate_as_eigenvalues():
     coefficients, roots, double = _quartics(rng, 20000, 0.3)
     closed_form = _errors(_quartic_real_roots(coefficients), roots)
     eigenvalues = _errors(_companion_polished(coefficients), roots)
-    # Every root found where the eigenvalues find it, and no further from the truth than they put it, up to
-    # rounding (1e-9: what well-separated simple roots of these sizes allow).
     # Simple roots: found wherever the eigenvalues find them, and no further from the truth than they put
     # them, up to rounding (1e-9: what roots of these sizes allow).
     simple = ~double & np.isfinite(eigenvalues)
@@ -98,14 +96,20 @@ def test_p3p_recovers_the_pose_of_random_and_near_degenerate_triangles():
     rows = np.arange(len(triangles))
     relative = position_error[rows, best] / np.linalg.norm(np.array(positions) - np.array(triangles).mean(axis=1), axis=1)
     kinds = np.array(kinds)
-    # Nearly isosceles triangles, and random ones where the eigenvalue roots gave the pose within 1e-6 of the
-    # distance: every pose found (the rotation with it). Slivers and a camera on the axis of an equilateral triangle are ill-conditioned
-    # for a three-point solver: over all, the closed form finds the pose at least as often as the eigenvalues.
     relative_eigen = _eigenvalue_errors(triangles, rays, positions)
+    # Nearly isosceles triangles, and random ones where the eigenvalue roots gave the pose within 1e-6 of the
+    # distance: every pose found, the rotation with it.
     good = (kinds == "isosceles") | ((kinds == "random") & (relative_eigen < 1e-6))
     assert np.all(relative[good] < 1e-5)  # the triangle's conditioning times rounding
     np.testing.assert_allclose(found_rotations[rows[good], best[good]], np.array(rotations)[good], atol=1e-6)
-    assert np.sum(relative < 1e-6) >= np.sum(relative_eigen < 1e-6)
+    # Every random, isosceles and sliver pose found within 1e-3 of the distance; and, kind by kind, the closed
+    # form finds the pose within 1e-5 at least as often as the eigenvalues. A camera on the axis of an
+    # equilateral triangle is beyond both (Grunert's formulation divides by cos(gamma) - v cos(alpha), which
+    # vanishes there): it is counted, not required.
+    assert np.all(relative[kinds != "equilateral"] < 1e-3)
+    for kind in ("random", "equilateral", "isosceles", "sliver"):
+        of_kind = kinds == kind
+        assert np.sum(relative[of_kind] < 1e-5) >= np.sum(relative_eigen[of_kind] < 1e-5), kind
 
 
 def _eigenvalue_errors(triangles, rays, positions):
