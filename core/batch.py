@@ -480,7 +480,7 @@ CONTENT_HASH_BYTES = 1 << 28
 def _fingerprint(source, gcps, cameras, options, images, inputs=()):
     """What a resumed run must share with the run it resumes: the GCP list (the file's content, or the points
     of a GcpSet), the other input files (their content; size and modification time above
-    :data:`CONTENT_HASH_BYTES`), the cameras, the options, the photos and the software's version. A file
+    :data:`CONTENT_HASH_BYTES`, and for the photos), the cameras, the options, the photos and the software's version. A file
     copied, touched or restored with its content unchanged resumes; one edited does not."""
     from .report import software_version
 
@@ -490,7 +490,9 @@ def _fingerprint(source, gcps, cameras, options, images, inputs=()):
                       + "\0".join(str(p.image) for p in gcps.points).encode())
     for what, path in inputs:
         if path is not None:
-            digest.update(f"{what}\0{_file_stamp(path)}\0".encode())
+            # Photos (read for their EXIF priors only, and many) by size and time: hashing them would read
+            # every photo whole before the first one is oriented.
+            digest.update(f"{what}\0{_file_stamp(path, content=what != 'the photo')}\0".encode())
     cameras_text = [c.to_dict() if isinstance(c, Camera) else c.error if isinstance(c, PhotoOutcome) else str(c)
                     for c in cameras.values()]  # a film certificate's path is read per scan
     digest.update(json.dumps([str(gcps.crs.to_wkt()) if gcps.crs is not None else None, cameras_text,
@@ -499,11 +501,11 @@ def _fingerprint(source, gcps, cameras, options, images, inputs=()):
     return digest.hexdigest()
 
 
-def _file_stamp(path):
-    """A file's content digest (size and modification time for a large file or a folder)."""
+def _file_stamp(path, content=True):
+    """A file's content digest (size and modification time for a large file, a folder, or without ``content``)."""
     try:
         status = os.stat(path)
-        if not os.path.isfile(path) or status.st_size > CONTENT_HASH_BYTES:
+        if not content or not os.path.isfile(path) or status.st_size > CONTENT_HASH_BYTES:
             return f"{status.st_size}\0{status.st_mtime_ns}"
         digest = hashlib.sha256()
         with open(path, "rb") as stream:
