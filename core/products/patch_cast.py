@@ -71,6 +71,7 @@ class PatchCaster:
         self.caster = caster or ground.RayCaster(frame, surface)
         self.ray_map = self.caster.ray_map
         self._fit_nodes()
+        self._turn = self._grid_turn()
 
     # --- the DEM's nodes in the camera frame ----------------------------------------------------------------
 
@@ -110,6 +111,37 @@ class PatchCaster:
         # rounding.
         ray_fit_m = float(np.max(self.ray_map.fit_error * [metres, metres, 1.0]))
         self.margin_m = 3.0 * (error + ray_fit_m) + (2.0 * cell_m) ** 2 / EARTH_RADIUS_M + 1e-6 * (1.0 + cell_m)
+
+    def _grid_turn(self):
+        """(cos, sin) of the turn about the camera's axis that lays the DEM's columns, as the photo sees
+        them at the DEM's centre, along the first axis of the rays' projected directions. The patches'
+        bounds and the rays' buckets are taken in the turned frame (p, q) = (u cos + v sin, v cos - u sin):
+        patches seen turned (a photo's kappa) fill their boxes there, not boxes of up to twice their area."""
+        z_min, z_max = self.surface.z_range
+        step = 1.0 / max(self._half[1], 1.0)  # one column, in normalised array coordinates
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x, y, z = self._camera_exact(np.array([[0.0, 0.0], [0.0, step]]), np.full(2, 0.5 * (z_min + z_max))).T
+            if np.all(z > 0):
+                du, dv = x[1] / z[1] - x[0] / z[0], y[1] / z[1] - y[0] / z[0]
+            else:  # the DEM's centre behind the camera: the column's direction as seen at the photo's centre
+                du, dv = x[1] - x[0], y[1] - y[0]
+        length = math.hypot(du, dv)
+        if not (math.isfinite(length) and length > 0):
+            return 1.0, 0.0
+        return du / length, dv / length
+
+    def _turned(self, u, v):
+        """Projected directions (u, v) in the turned frame of :meth:`_grid_turn`."""
+        cos, sin = self._turn
+        if sin == 0.0 and cos == 1.0:
+            return u, v
+        return cos * u + sin * v, cos * v - sin * u
+
+    def _unturned(self, p, q):
+        cos, sin = self._turn
+        if sin == 0.0 and cos == 1.0:
+            return p, q
+        return cos * p - sin * q, sin * p + cos * q
 
     def _camera_exact(self, rc, h):
         """Camera-frame points (n, 3) of normalised array (row, col) in [-1, 1] and ellipsoidal heights."""
@@ -274,7 +306,7 @@ class PatchCaster:
         The rays are sorted by bucket and taken in strips of about ``STRIP_RAYS`` (whole rows of buckets),
         each with the patches whose bounds reach it, so that the arrays of one strip stay small."""
         m = len(u)
-        buckets = _Buckets(u, v)
+        buckets = _Buckets(*self._turned(u, v))
         patches = self._all_patches(z_axis, buckets)
         bounds = patches.bounds
         # Strips: runs of bucket rows holding about STRIP_RAYS rays.
@@ -296,7 +328,7 @@ class PatchCaster:
             ray0, ray1 = row_starts[strip_rows[k]], buckets.start[strip_rows[k + 1] * buckets.columns]
             if not len(selected) or ray1 <= ray0:
                 return
-            rows = self._grid_rows(buckets.u[ray0:ray1], buckets.v[ray0:ray1])
+            rows = self._grid_rows(*self._unturned(buckets.u[ray0:ray1], buckets.v[ray0:ray1]))
             patch, ray = buckets.pairs([b[selected] for b in bounds], strip_rows[k], strip_rows[k + 1] - 1)
             ray -= ray0
             crossing = self._crossings(patches, selected[patch], rows, ray)
@@ -338,7 +370,8 @@ class PatchCaster:
     def _patch_bounds(self, row0, row1, z_axis, buckets):
         """The patches between node rows row0..row1 that hold heights and can be crossed by the rays:
         their array row and column (of the first corner) and bounds (u0, u1, v0, v1) on the rays'
-        projected directions (x / z, y / z in the camera frame), cut to those of the rays."""
+        projected directions (x / z, y / z in the camera frame, turned by :meth:`_grid_turn`), cut to those
+        of the rays."""
         nodes = self._band_nodes(row0, row1 + 1)
         heights = self.surface.heights[row0:row1 + 1]
         corners = [(slice(0, -1), slice(0, -1)), (slice(0, -1), slice(1, None)), (slice(1, None), slice(0, -1)),
@@ -346,6 +379,7 @@ class PatchCaster:
         valid = np.isfinite(heights)
         valid = valid[:-1, :-1] & valid[:-1, 1:] & valid[1:, :-1] & valid[1:, 1:]
         x, y, z = nodes
+        x, y = self._turned(x, y)
         delta = self.margin_m
         z_low = np.minimum.reduce([z[c] for c in corners])
         regular = valid & (z_low > 2.0 * delta)
