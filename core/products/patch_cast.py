@@ -464,7 +464,7 @@ class PatchCaster:
         tau0[~np.isfinite(tau0)] = 0.0  # a ray that does not move across the grid (straight down)
         if degree == 2:
             (a0, a1, a2), (b0, b1, b2), (g0, g1, g2) = (
-                (constant + tau0 * (p1 + tau0 * p2), p1 + 2.0 * tau0 * p2, p2) for constant, (p1, p2) in
+                _shifted_quadratic(constant, p1, p2, tau0) for constant, (p1, p2) in
                 zip((row_camera, col_camera, h_camera), polynomials))
         else:
             (a0, a1, a2), (b0, b1, b2), (g0, g1, g2) = (
@@ -473,10 +473,20 @@ class PatchCaster:
         a0 -= patch_row
         b0 -= patch_col
         # f(s) = h(s) - H(a(s), b(s)) with H = h00 + slope_row a + slope_col b + twist a b, to second order in
-        # s; its root where it falls through zero, refined.
-        f0 = g0 - h00 - slope_row * a0 - slope_col * b0 - twist * a0 * b0
-        f1 = g1 - slope_row * a1 - slope_col * b1 - twist * (a0 * b1 + a1 * b0)
-        f2 = g2 - slope_row * a2 - slope_col * b2 - twist * (a0 * b2 + a1 * b1 + a2 * b0)
+        # s (H's slopes at the expansion point: along rows slope_row + twist b0, along columns slope_col +
+        # twist a0); its root where it falls through zero, refined.
+        along_row = twist * b0
+        along_row += slope_row
+        along_col = twist * a0
+        along_col += slope_col
+        f0 = g0 - h00
+        f0 -= along_row * a0
+        f0 -= slope_col * b0
+        f1 = g1 - along_row * a1
+        f1 -= along_col * b1
+        f2 = g2 - along_row * a2
+        f2 -= along_col * b2
+        f2 -= twist * (a1 * b1)
         s = _falling_root(f0, f1, f2)
         terms = (a0, a1, a2, b0, b1, b2, tau0, g0, g1, g2, h00, slope_row, slope_col, twist)
         return self._newton(terms, s, (row_camera, col_camera, h_camera), polynomials, patch_row, patch_col)
@@ -489,16 +499,23 @@ class PatchCaster:
         tau = tau0 + s
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             if len(polynomials[0]) == 2:
-                a, da = a0 + s * (a1 + s * a2), a1 + 2.0 * s * a2
-                b, db = b0 + s * (b1 + s * b2), b1 + 2.0 * s * b2
-                g, dg = g0 + s * (g1 + s * g2), g1 + 2.0 * s * g2
+                (a, da, _), (b, db, _), (g, dg, _) = (_shifted_quadratic(*terms, s) for terms in
+                                                      ((a0, a1, a2), (b0, b1, b2), (g0, g1, g2)))
             else:
                 (a, da), (b, db), (g, dg) = (_value_and_slope(constant, coefficients, tau)
                                              for constant, coefficients in zip(constants, polynomials))
                 a -= patch_row
                 b -= patch_col
-            value = g - h00 - slope_row * a - slope_col * b - twist * a * b
-            slope = dg - (slope_row + twist * b) * da - (slope_col + twist * a) * db
+            along_row = twist * b
+            along_row += slope_row
+            value = g - h00
+            value -= along_row * a
+            value -= slope_col * b
+            slope = twist * a
+            slope += slope_col
+            slope *= db
+            slope += along_row * da
+            np.subtract(dg, slope, out=slope)
             step = value / slope
             tau -= step
             a -= step * da
@@ -518,6 +535,17 @@ def _falling_root(f0, f1, f2):
         rising = np.flatnonzero(f1 > 0)
         s[rising] = (-f1[rising] - root[rising]) / (2.0 * f2[rising])
     return s
+
+
+def _shifted_quadratic(constant, p1, p2, tau):
+    """``constant + p1 t + p2 t^2`` about t = tau: its value, slope and p2."""
+    half_slope = tau * p2
+    value = half_slope + p1
+    value *= tau
+    value += constant
+    half_slope *= 2.0
+    half_slope += p1
+    return value, half_slope, p2
 
 
 def _taylor(constant, coefficients, tau):
