@@ -345,7 +345,7 @@ class PatchCaster:
                 found_rows, found_tau, found_rays = rows[:, hit].reshape(3, -1, len(hit)), best[hit], rays[hit]
             row, col, height = (ground._horner(found_rows[j], found_tau) for j in range(3))
             x, y = ground.apply_affine(self.surface.transform, col + 0.5, row + 0.5)
-            points[found_rays] = np.column_stack([x, y, height])
+            _as_rows(points)[found_rays] = _as_rows(np.column_stack([x, y, height]))
 
         strips = range(len(strip_rows) - 1)
         threads = min(len(strips), threads or os.cpu_count() or 1)
@@ -565,6 +565,12 @@ def _value_and_slope(constant, coefficients, tau):
         slope = slope * tau + value
         value = value * tau + c
     return value, slope
+
+
+def _as_rows(array):
+    """A C-contiguous (n, k) array as n opaque rows: an indexed write then copies each row at once (about half
+    the time of numpy's element by element copy into scattered rows)."""
+    return array.view(np.dtype((np.void, array.itemsize * array.shape[1]))).reshape(len(array))
 
 
 def _keep_smallest(best, index, values):
