@@ -7,7 +7,8 @@ orthophoto does: the DEM's nodes (its cell centres; a *patch* is the bilinear su
 go into the camera frame, and each patch's corners, projected, bound the directions of the rays that can
 cross it (the patch lies in the convex hull of its corners, to within the Earth's curvature over one patch,
 the fit of the nodes' positions and that of the rays' map polynomials: a margin covers them). The rays are sorted into buckets of their
-direction, so each patch finds the rays inside its bounds; each ray-patch pair is then solved in closed
+direction, so each patch finds the rays inside its bounds (bounds and buckets are taken in a frame turned
+about the camera's axis to the DEM's columns, so that patches seen turned fill their boxes); each ray-patch pair is then solved in closed
 form and refined on the very polynomials and bilinear surface the march uses (the ray's array row, column
 and ellipsoidal height in its length, :meth:`RayCaster._grid_polynomials`; here along (x, y, 1) in the
 camera frame rather than the unit direction, their coefficients multiplied out once as polynomials in x and
