@@ -53,7 +53,7 @@ def _assert_as_the_march(frame, surface, rays):
         assert status[i] == ground.HIT and (march_status[i] != ground.HIT or distance[i] < march_distance[i])
         assert _first_crossing_checked(frame, surface, rays[i], distance[i])
     same = both[gap <= 1e-6]
-    assert len(same) > 0.9 * len(both)
+    assert len(same) >= 0.9 * len(both)
     np.testing.assert_allclose(points[same], march_points[same], atol=1e-6, rtol=0)
     assert np.all(np.isnan(points[status != ground.HIT]))
     return status, distance, points
@@ -142,23 +142,64 @@ def _plane_with_voids():
     return ground.Surface(heights=heights, transform=transform)
 
 
-def test_a_dem_with_voids_meets_the_plane_exactly_and_nothing_through_the_voids():
+def _assert_on_the_plane(orientation, columns=200, rows=200):
+    """The patch cast (and the march) of a grid of the photo's rays on :func:`_plane_with_voids` against
+    the known answer: each ray meets the plane at t = (50 + 0.05 x0 - 0.02 y0 - z0) / (dz - 0.05 dx +
+    0.02 dy), a hit where that point is ahead of the camera and on the DEM. Returns the count of hits
+    and of rays that meet no ground."""
     surface = _plane_with_voids()
-    camera_position = np.array([30.0, -40.0, 1500.0])
-    orientation = Orientation(camera_position, np.diag([1.0, -1.0, -1.0]), None,
-                              camera=scenes.Camera(400, 400, 300.0))
     frame = PhotoFrame(orientation)
-    rays = _rays(orientation, frame, 200, 200)
+    rays = _rays(orientation, frame, columns, rows)
     status, distance, points = _assert_as_the_march(frame, surface, rays)
-    # Known answer: the ray meets the plane at t = (50 + 0.05 x0 - 0.02 y0 - z0) / (dz - 0.05 dx + 0.02 dy).
-    x0, y0, z0 = camera_position
-    t = (50.0 + 0.05 * x0 - 0.02 * y0 - z0) / (rays[:, 2] - 0.05 * rays[:, 0] + 0.02 * rays[:, 1])
-    plane = camera_position + t[:, None] * rays
-    on_surface = np.isfinite(surface.height_at(plane[:, 0], plane[:, 1]))
-    assert on_surface.sum() > 30_000 and (~on_surface).sum() > 500
+    x0, y0, z0 = orientation.position
+    with np.errstate(divide="ignore"):
+        t = (50.0 + 0.05 * x0 - 0.02 * y0 - z0) / (rays[:, 2] - 0.05 * rays[:, 0] + 0.02 * rays[:, 1])
+    plane = orientation.position + t[:, None] * rays
+    on_surface = (t > 0) & np.isfinite(surface.height_at(plane[:, 0], plane[:, 1]))
     np.testing.assert_array_equal(status == ground.HIT, on_surface)
     np.testing.assert_allclose(points[on_surface], plane[on_surface], atol=1e-6, rtol=0)
     np.testing.assert_allclose(distance[on_surface], t[on_surface], atol=1e-6, rtol=0)
+    return int(on_surface.sum()), int((~on_surface).sum())
+
+
+def test_a_dem_with_voids_meets_the_plane_exactly_and_nothing_through_the_voids():
+    orientation = Orientation(np.array([30.0, -40.0, 1500.0]), np.diag([1.0, -1.0, -1.0]), None,
+                              camera=scenes.Camera(400, 400, 300.0))
+    hits, misses = _assert_on_the_plane(orientation)
+    assert hits > 30_000 and misses > 500
+
+
+@pytest.mark.parametrize("kappa_deg", [30.0, 45.0, 90.0, 160.0])
+def test_a_photo_turned_about_its_axis_meets_the_plane_exactly(kappa_deg):
+    # The patches' bounds are boxes in a frame turned to the DEM's columns: the same answers at any kappa.
+    kappa = np.radians(kappa_deg)
+    turn = np.array([[np.cos(kappa), np.sin(kappa), 0.0], [-np.sin(kappa), np.cos(kappa), 0.0], [0.0, 0.0, 1.0]])
+    orientation = Orientation(np.array([30.0, -40.0, 1500.0]), turn @ np.diag([1.0, -1.0, -1.0]), None,
+                              camera=scenes.Camera(400, 300, 300.0))
+    hits, misses = _assert_on_the_plane(orientation)
+    assert hits > 20_000 and misses > 500
+
+
+def test_a_photo_looking_away_from_the_dem_centre_meets_the_plane_exactly():
+    # West of the DEM's centre, looking west 60 degrees from the nadir: the DEM's centre is behind the
+    # camera (its columns' direction is then taken at the photo's centre); the rays leave the DEM or meet it.
+    forward = np.array([-np.sin(np.radians(60.0)), 0.0, -np.cos(np.radians(60.0))])
+    right = np.array([0.0, 1.0, 0.0])
+    orientation = Orientation(np.array([-300.0, 20.0, 400.0]), np.vstack([right, np.cross(forward, right), forward]),
+                              None, camera=scenes.Camera(300, 200, 250.0))
+    hits, misses = _assert_on_the_plane(orientation, 300, 200)
+    assert hits > 10_000 and misses > 5_000
+
+
+def test_rays_that_all_pass_beyond_the_dem_edge_meet_nothing():
+    # Near the DEM's west edge, looking west: patches bound the rays (those near the edge may be crossed)
+    # but every ray meets the plane beyond the DEM.
+    forward = np.array([-np.sin(np.radians(60.0)), 0.0, -np.cos(np.radians(60.0))])
+    right = np.array([0.0, 1.0, 0.0])
+    orientation = Orientation(np.array([-850.0, 20.0, 400.0]), np.vstack([right, np.cross(forward, right), forward]),
+                              None, camera=scenes.Camera(300, 200, 250.0))
+    hits, misses = _assert_on_the_plane(orientation, 300, 200)
+    assert hits == 0 and misses == 300 * 200
 
 
 def test_a_level_camera_over_the_grid_as_the_march_beyond_the_dem_and_above_the_horizon():

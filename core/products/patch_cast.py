@@ -340,6 +340,8 @@ class PatchCaster:
             rays = buckets.order[ray0:ray1]
             # The strips' rays are disjoint: the threads write to different elements.
             tau[rays] = best
+            if not len(hit):  # a strip where no ray meets the ground
+                return
             if len(hit) == len(best):
                 found_rows, found_tau, found_rays = rows.reshape(3, -1, len(hit)), best, rays
             else:
