@@ -180,25 +180,25 @@ def test_a_photo_turned_about_its_axis_meets_the_plane_exactly(kappa_deg):
     assert hits > 20_000 and misses > 500
 
 
-def test_a_photo_looking_away_from_the_dem_centre_meets_the_plane_exactly():
-    # West of the DEM's centre, looking west 60 degrees from the nadir: the DEM's centre is behind the
-    # camera (its columns' direction is then taken at the photo's centre); the rays leave the DEM or meet it.
+def _looking_west(easting):
+    """A photo 400 m up at ``easting`` over :func:`_plane_with_voids`, looking west 60 degrees from the nadir."""
     forward = np.array([-np.sin(np.radians(60.0)), 0.0, -np.cos(np.radians(60.0))])
     right = np.array([0.0, 1.0, 0.0])
-    orientation = Orientation(np.array([-300.0, 20.0, 400.0]), np.vstack([right, np.cross(forward, right), forward]),
-                              None, camera=scenes.Camera(300, 200, 250.0))
-    hits, misses = _assert_on_the_plane(orientation, 300, 200)
+    return Orientation(np.array([easting, 20.0, 400.0]), np.vstack([right, np.cross(forward, right), forward]), None,
+                       camera=scenes.Camera(300, 200, 250.0))
+
+
+def test_a_photo_looking_away_from_the_dem_centre_meets_the_plane_exactly():
+    # West of the DEM's centre, looking west: the DEM's centre is behind the camera (its columns' direction
+    # is then taken at the photo's centre); the rays leave the DEM or meet it.
+    hits, misses = _assert_on_the_plane(_looking_west(-300.0), 300, 200)
     assert hits > 10_000 and misses > 5_000
 
 
 def test_rays_that_all_pass_beyond_the_dem_edge_meet_nothing():
     # Near the DEM's west edge, looking west: patches bound the rays (those near the edge may be crossed)
     # but every ray meets the plane beyond the DEM.
-    forward = np.array([-np.sin(np.radians(60.0)), 0.0, -np.cos(np.radians(60.0))])
-    right = np.array([0.0, 1.0, 0.0])
-    orientation = Orientation(np.array([-850.0, 20.0, 400.0]), np.vstack([right, np.cross(forward, right), forward]),
-                              None, camera=scenes.Camera(300, 200, 250.0))
-    hits, misses = _assert_on_the_plane(orientation, 300, 200)
+    hits, misses = _assert_on_the_plane(_looking_west(-850.0), 300, 200)
     assert hits == 0 and misses == 300 * 200
 
 
