@@ -159,3 +159,43 @@ def test_resect_many_checks_over_the_chunk_refuse_and_warn_as_resect_does(robust
     assert stats["arrays"] == len(names) - refused, stats
     if robust:  # the coincidences are warned of, and robust estimation decides
         assert any("Robust estimation decides which" in w for w in batched[2].warnings)
+
+
+
+@pytest.mark.parametrize("robust", [True, False], ids=["robust", "plain"])
+def test_resect_many_runs_resects_further_rounds_of_starts_in_the_arrays(robust):
+    """Photos whose first fit resect would look at again (without robust estimation a blunder of 150 to 400 px
+    kept, so a loose fit; robust, fewer than 8 GCPs left agreeing) take resect's further rounds of starts
+    (below the control plane, then a triple's poses and more directions) in the arrays, with resect's
+    answer."""
+    rng = np.random.default_rng(31)
+    scenes = []
+    for k in range(24):
+        n = int(rng.choice([8, 10, 20] if robust else [16, 20, 30]))
+        camera, _, _, xyz, pixels, _ = aerial_scene(rng, n=n, planar=k % 4 == 0)
+        moved = rng.choice(n, 2 if robust and n == 10 else 1, replace=False)
+        pixels[moved] += rng.uniform(150, 400, (len(moved), 2)) * rng.choice([-1, 1], (len(moved), 2))
+        scenes.append((camera, xyz, pixels))
+    stats = {}
+    batched = resect_many([s[1] for s in scenes], [s[2] for s in scenes], [s[0] for s in scenes], robust=robust,
+                          stats=stats)
+    # Only the photos that resect would diagnose further (another model of the photo) leave the arrays.
+    assert set(stats["resect reasons"]) <= {"a fit far beyond the noise (resect tries other models)"}, stats
+    assert stats["arrays"] >= 16, stats
+    looked_again = 0
+    diagonal = np.hypot(scenes[0][0].width, scenes[0][0].height)
+    for (camera, xyz, pixels), answer in zip(scenes, batched):
+        try:
+            single = resect(xyz, pixels, camera, robust=robust)
+        except ResectionError as error:
+            single = error
+        _same(single, answer, np.sqrt(np.mean(np.sum((xyz - xyz.mean(axis=0)) ** 2, axis=1))))
+        # Photos whose best fit is loose (without robust estimation they are refused as implausible, with the
+        # RMSE in the words) or that keep fewer than 8 GCPs: their first fit got the further rounds.
+        if isinstance(single, ResectionError):
+            rmse = float(str(single).split("RMSE ")[1].split(" px")[0]) if "RMSE " in str(single) else 0.0
+            looked_again += rmse > 0.005 * diagonal
+        else:
+            rmse = np.sqrt(np.mean(np.sum(single.residuals_px[single.inliers] ** 2, axis=1)))
+            looked_again += bool(rmse > 0.005 * diagonal or single.n_inliers < 8)
+    assert looked_again >= 8

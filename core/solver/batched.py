@@ -108,23 +108,25 @@ def inner_product_many(object_xyz, rays, starts, mask, max_iterations=200, toler
         unbounded = ~np.isfinite(cost)
         moved = (trial_cost <= cost) | unbounded
         if not moved.all():
-            # The full step rose: all remaining halvings of those photos' steps at once (L photos x H
-            # halvings), the first that descends taken, as the single-photo loop takes it.
-            late = np.flatnonzero(~moved)
-            steps = step[late][:, None, :] * halvings[:, None]
-            position_k = position[late][:, None, :] + steps
-            residual_k, jacobian_k = pair_residuals(position_k, points_a[late][:, None], points_b[late][:, None],
-                                                     cos_theta[late][:, None], weight[late][:, None])
-            cost_k = np.einsum("phm,phm->ph", residual_k, residual_k)
-            accept = (cost_k <= cost[late][:, None]) | unbounded[late][:, None]
-            chosen = np.argmax(accept, axis=1)
-            found = accept[np.arange(len(late)), chosen]
-            taken, chosen = late[found], chosen[found]
-            picked = np.flatnonzero(found)
-            step[taken], trial[taken] = steps[picked, chosen], position_k[picked, chosen]
-            trial_residual[taken], trial_jacobian[taken] = residual_k[picked, chosen], jacobian_k[picked, chosen]
-            trial_cost[taken] = cost_k[picked, chosen]
-            moved[taken] = True
+            # The full step rose: those photos' steps halved, one halving at a time for the photos not yet
+            # descending, the first that descends taken, as the single-photo loop takes it (most descend at
+            # the first or second halving; the remaining halvings are never computed).
+            pending = np.flatnonzero(~moved)
+            for factor in halvings:
+                steps = step[pending] * factor
+                position_k = position[pending] + steps
+                residual_k, jacobian_k = pair_residuals(position_k, points_a[pending], points_b[pending],
+                                                         cos_theta[pending], weight[pending])
+                cost_k = np.einsum("pm,pm->p", residual_k, residual_k)
+                accept = (cost_k <= cost[pending]) | unbounded[pending]
+                taken = pending[accept]
+                step[taken], trial[taken] = steps[accept], position_k[accept]
+                trial_residual[taken], trial_jacobian[taken] = residual_k[accept], jacobian_k[accept]
+                trial_cost[taken] = cost_k[accept]
+                moved[taken] = True
+                pending = pending[~accept]
+                if not pending.size:
+                    break
         if not moved.all():
             # No descent along the Gauss-Newton direction even after all halvings: stationary to working precision.
             stationary = ~moved

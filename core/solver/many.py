@@ -4,21 +4,21 @@ Photos are grouped by their number of GCPs and their camera; each group goes thr
 as arrays over its photos (:mod:`.batched`), in chunks of :data:`CHUNK_PHOTOS`. The stages are resect's own
 default path: the checks and the centred frame (as array tests over the chunk; a photo failing one is
 checked alone by :func:`~.resect._prepare`, so that its refusal or warning is resect's), with ``robust``
-the consensus over the same seeded three-point samples, the inner product from the start above the control
-plane, the closed-form attitude, the refinement, the consensus pose's refinement as the second candidate,
-data snooping, the statistics and the plausibility checks (a fit failing the global test short of
+the consensus over the same seeded three-point samples, resect's rounds of starts (above the control
+plane; for a photo whose fits may have missed the best root, below it, then a triple's poses and more
+directions: every (photo, start) of a round in one set of arrays, :class:`_Rounds`), the closed-form
+attitude, the refinements, the consensus pose's refinement as the last candidate, data snooping, the
+statistics and the plausibility checks (a fit failing the global test short of
 :func:`~.plausibility.worth_diagnosing` gets its warning here).
 
 A photo whose answer the arrays cannot replicate goes to ``resect`` itself, whole, so that every photo's
 answer is resect's: fewer than :data:`~.resect.FEW_POINTS` GCPs or more than
 :data:`~.inner_product.ALL_PAIRS_UP_TO` (resect then tries more starts, or pairs GCPs by a seeded draw), a
-first fit that resect would look at again from more starts (an RMSE above
-:data:`~.resect.ONE_MORE_LOOK_FRACTION` of the image diagonal), a fit failing the global test far beyond
-the noise (:func:`~.plausibility.worth_diagnosing`: resect then tries other models of the GCPs), weights
-that differ between GCPs or weighted control, a threshold, a hint or the collinearity attitude, a camera to
-estimate or pose priors (:mod:`.calibrate`), and any stage that ends without a pose (the refusal is
-resect's to word). ``stats`` (a dict) receives how many photos took the arrays and how many went to resect,
-by reason.
+fit failing the global test far beyond the noise (:func:`~.plausibility.worth_diagnosing`: resect then
+tries other models of the GCPs), weights that differ between GCPs or weighted control, a threshold, a hint
+or the collinearity attitude, a camera to estimate or pose priors (:mod:`.calibrate`), and any stage that
+ends without a pose (the refusal is resect's to word). ``stats`` (a dict) receives how many photos took the
+arrays and how many went to resect, by reason.
 """
 
 from collections import Counter
@@ -49,7 +49,9 @@ from .resect import (
     _Candidate,
     _ControlFrame,
     _conclude,
+    _fallback_starts,
     _prepare,
+    _triple_starts,
     resect,
 )
 from .robust import MIN_POINTS
@@ -264,49 +266,71 @@ def _solve_chunk(batch, camera, robust, seed, max_iterations):
     if not alive.any():
         return outcome
 
-    # The first round of resect's starts: above the control's best-fit plane.
-    starts = START_DISTANCE * principal_normals(local, inliers)
-    inner = inner_product_many(local, rays, starts, inliers, max_iterations=max_iterations)
-    finite = np.all(np.isfinite(inner.positions), axis=1)
-    positions = np.where(finite[:, None], inner.positions, 0.0)
-    rotations = closed_form_attitude_many(positions, local, rays, inliers)
-    _, camera_xyz = project_many(local, camera, positions, rotations)
-    has_candidate = finite & in_front_many(camera_xyz, inliers, MIN_DEPTH)
-    first = refine_many(local, pixels, inliers, camera, positions, rotations, max_iterations=max_iterations)
-    has_candidate &= np.isfinite(first.cost) & in_front_many(first.camera_xyz, inliers, MIN_DEPTH)
-    converged_first = has_candidate & first.converged
+    # resect's rounds of starts: above the control's best-fit plane; for the photos whose fits may have missed
+    # the best root, below it; then the three-point poses of a well-spread triple and more directions.
+    upper = START_DISTANCE * principal_normals(local, inliers)
     n_inliers = inliers.sum(axis=1)
-    with np.errstate(invalid="ignore"):
-        loose = np.sqrt(first.cost / n_inliers) > ONE_MORE_LOOK_FRACTION * np.hypot(camera.width, camera.height)
-    drop(~converged_first | (n_inliers < FEW_POINTS) | loose, "more starts (a loose or no first fit)")
-    chosen_first = np.ones(count, bool)
-    fit = first
+    diagonal = np.hypot(camera.width, camera.height)
+    rounds = _Rounds(local, pixels, rays, camera, inliers, max_iterations)
+    photos = np.flatnonzero(alive)
+    rounds.run(photos, [upper[k][None] for k in photos])
+    for further in (lambda k: -upper[k][None], lambda k: _third_round_starts(local[k][inliers[k]], rays[k][inliers[k]])):
+        photos = [k for k in photos if rounds.worth_more_starts(k, n_inliers[k], diagonal)]
+        if not photos:
+            break
+        rounds.run(photos, [further(k) for k in photos])
     if robust:
-        second = refine_many(local, pixels, inliers, camera, consensus_positions, consensus_rotations,
-                             max_iterations=max_iterations)
-        usable = in_front_many(second.camera_xyz, inliers, MIN_DEPTH) & second.converged
-        # resect's _best: the least score, the earlier candidate (the inner product's) winning ties.
-        with np.errstate(invalid="ignore"):
-            minimum = np.where(usable, np.minimum(first.cost, second.cost), first.cost)
-            chosen_first = first.cost <= minimum * (1 + 1e-9) + 1e-18
-        chosen_first |= ~usable
-        rows = np.flatnonzero(~chosen_first)
-        if rows.size:
-            fit.put(rows, second.take(rows))
+        # The consensus pose's refinement, the last candidate (an inner-product candidate reaching the same
+        # optimum wins the tie and brings its history).
+        rows = np.flatnonzero(alive)
+        second = refine_many(local[rows], pixels[rows], inliers[rows], camera, consensus_positions[rows],
+                             consensus_rotations[rows], max_iterations=max_iterations)
+        usable = in_front_many(second.camera_xyz, inliers[rows], MIN_DEPTH)
+        for local_row, k in enumerate(rows):
+            if usable[local_row]:
+                rounds.candidates[k].append((float(second.cost[local_row]), bool(second.converged[local_row]),
+                                             second, local_row, None))
+    chosen = {}
+    for k in np.flatnonzero(alive):
+        best = rounds.best(k)
+        if best is None:
+            # No converged pose: resect's refusal, in its words.
+            outcome[k] = (None, "no converged pose from resect's starts")
+            alive[k] = False
+        else:
+            chosen[k] = best
+    kept = np.flatnonzero(alive)
+    if not kept.size:
+        return outcome
+    # The chosen candidates' fits as one set of arrays over the photos kept, in their order.
+    groups = {}
+    for place, k in enumerate(kept):
+        source, row = chosen[k][2], chosen[k][3]
+        group = groups.setdefault(id(source), (source, [], []))
+        group[1].append(place)
+        group[2].append(row)
+    fit = None
+    for source, places, rows in groups.values():
+        if fit is None:
+            fit = source.take(np.zeros(len(kept), int))
+        fit.put(places, source.take(rows))
+    local, pixels, inliers, sigma = local[kept], pixels[kept], inliers[kept], sigma[kept]
     if snooping:
         fit, inliers, assessment = snoop_many(local, pixels, camera, fit, inliers, sigma, max_iterations)
     else:
         assessment = assess_many(fit.jacobians, fit.residuals, sigma, inliers)
 
     weights = batch.weights
-    for k in np.flatnonzero(alive):
-        pose = PoseFit(fit.positions[k], fit.rotations[k], fit.residuals[k], None, int(fit.iterations[k]),
-                       bool(fit.converged[k]), fit.camera_xyz[k], fit.jacobians[k])
-        chosen = (_Candidate(None, inner.histories[k], int(inner.iterations[k]), bool(inner.converged[k]),
-                             inner.stops[k]) if chosen_first[k] else _Candidate(None, [], 0, True))
+    for place, k in enumerate(kept):
+        pose = PoseFit(fit.positions[place], fit.rotations[place], fit.residuals[place], None,
+                       int(fit.iterations[place]), bool(fit.converged[place]), fit.camera_xyz[place],
+                       fit.jacobians[place])
+        inner, row = chosen[k][4], chosen[k][3]
+        candidate = (_Candidate(None, inner.histories[row], int(inner.iterations[row]), bool(inner.converged[row]),
+                                inner.stops[row]) if inner is not None else _Candidate(None, [], 0, True))
         warnings = list(batch.warnings[k])
-        result = _conclude(pose, chosen, batch.frames[k], fit.residuals[k], inliers[k].copy(), None, batch.ids[k],
-                           warnings, assessment.adjustment(k), weights[k], snooping)
+        result = _conclude(pose, candidate, batch.frames[k], fit.residuals[place], inliers[place].copy(), None,
+                           batch.ids[k], warnings, assessment.adjustment(place), weights[k], snooping)
         if plausibility.worth_diagnosing(result):
             outcome[k] = (None, "a fit far beyond the noise (resect tries other models)")
             continue
@@ -317,3 +341,102 @@ def _solve_chunk(batch, camera, robust, seed, max_iterations):
         except ResectionError as refusal:
             outcome[k] = (refusal, None)
     return outcome
+
+
+def _third_round_starts(local_xyz, rays):
+    """resect's last round of starts for one photo's GCPs (those it fits): the three-point poses of a
+    well-spread triple, then more directions."""
+    return np.array(_triple_starts(local_xyz, rays) + _fallback_starts(local_xyz)).reshape(-1, 3)
+
+
+class _Rounds:
+    """resect's rounds of starts (:func:`~.resect._candidates_from_starts`) for many photos at once: each
+    round's inner products, attitudes and refinements as arrays over every (photo, start), resect's
+    decisions between them (the same root from another start, mirror roots, points behind) per photo.
+
+    ``candidates[k]`` lists photo k's candidates in resect's order, each (cost, converged, fits, row, inner):
+    the refinement is row ``row`` of the :class:`~.batched.FitMany` ``fits`` and the inner-product run row
+    ``row`` of the :class:`~.batched.InnerProductMany` ``inner`` (None for the consensus pose's)."""
+
+    def __init__(self, local, pixels, rays, camera, inliers, max_iterations):
+        self.local, self.pixels, self.rays, self.camera = local, pixels, rays, camera
+        self.inliers, self.max_iterations = inliers, max_iterations
+        self.candidates = {}
+        self.earlier = {}  # per photo, the roots found so far with every point in front, and their initial costs
+
+    def run(self, photos, starts):
+        """One round: ``starts[i]`` (m_i, 3) for photo ``photos[i]``."""
+        counts = [len(s) for s in starts]
+        rows = np.repeat(np.asarray(photos, int), counts)
+        if not rows.size:
+            return
+        local, rays, mask = self.local[rows], self.rays[rows], self.inliers[rows]
+        inner = inner_product_many(local, rays, np.concatenate(starts), mask, max_iterations=self.max_iterations)
+        finite = np.all(np.isfinite(inner.positions), axis=1)
+        positions = np.where(finite[:, None], inner.positions, 0.0)
+        rotations = closed_form_attitude_many(positions, local, rays, mask)
+        projected, camera_xyz = project_many(local, self.camera, positions, rotations)
+        front = finite & in_front_many(camera_xyz, mask, MIN_DEPTH)
+        with np.errstate(invalid="ignore"):
+            misfit = np.where(mask[..., None], self.pixels[rows] - projected, 0.0)
+        initial_cost = np.einsum("pni,pni->p", misfit, misfit)
+        refined = []
+        start = 0
+        for k, m in zip(photos, counts):
+            span = range(start, start + m)
+            start += m
+            earlier = self.earlier.setdefault(k, [])
+            found = []
+            for r in span:
+                if not finite[r]:
+                    continue
+                roots = [inner.positions[f] for f in found] + [root for root, _ in earlier]
+                if roots and np.min(np.linalg.norm(np.array(roots) - inner.positions[r], axis=1)) < 1e-3:
+                    continue  # the same root from another start
+                if front[r]:
+                    found.append(r)
+            if not found:
+                continue
+            # A mirror root fits the image much worse before refinement (by the best initial fit so far).
+            best_initial = min([initial_cost[r] for r in found] + [cost for _, cost in earlier])
+            earlier.extend((inner.positions[r], initial_cost[r]) for r in found)
+            refined += [r for r in found if not initial_cost[r] > 10 * best_initial + 1e-18]
+        if not refined:
+            return
+        refined = np.array(refined)
+        fits = refine_many(local[refined], self.pixels[rows[refined]], mask[refined], self.camera,
+                           positions[refined], rotations[refined], max_iterations=self.max_iterations)
+        usable = np.isfinite(fits.cost) & in_front_many(fits.camera_xyz, mask[refined], MIN_DEPTH)
+        # The inner-product runs of the refined rows, row for row with the fits.
+        runs = _Runs(inner, refined)
+        for place, r in enumerate(refined):
+            if usable[place]:
+                self.candidates.setdefault(int(rows[r]), []).append(
+                    (float(fits.cost[place]), bool(fits.converged[place]), fits, place, runs))
+
+    def _converged_costs(self, k):
+        return [c[0] for c in self.candidates.get(k, []) if c[1]]
+
+    def worth_more_starts(self, k, n, diagonal):
+        """:func:`~.resect._worth_more_starts` of photo k's candidates so far (n GCPs fitted)."""
+        costs = self._converged_costs(k)
+        if not costs or n < FEW_POINTS:
+            return True
+        return np.sqrt(min(costs) / n) > ONE_MORE_LOOK_FRACTION * diagonal
+
+    def best(self, k):
+        """:func:`~.resect._best` among photo k's converged candidates (None without one)."""
+        converged = [c for c in self.candidates.get(k, []) if c[1]]
+        if not converged:
+            return None
+        least = min(c[0] for c in converged)
+        return next(c for c in converged if c[0] <= least * (1 + 1e-9) + 1e-18)
+
+
+class _Runs:
+    """Rows ``rows`` of an :class:`~.batched.InnerProductMany`, renumbered from 0 (a fit's row is its run's)."""
+
+    def __init__(self, inner, rows):
+        self.histories = [inner.histories[r] for r in rows]
+        self.iterations, self.converged = inner.iterations[rows], inner.converged[rows]
+        self.stops = [inner.stops[r] for r in rows]
