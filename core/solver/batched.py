@@ -27,7 +27,7 @@ from .adjustment import BLUNDER_ALPHA, GLOBAL_CONFIDENCE, SIGMA_FLOOR_PX, invers
 from .inner_product import MAX_HALVINGS, RELATIVE_DECREASE, pair_residuals
 from .p3p import p3p
 from .refine import projection_jacobian
-from .robust import INITIAL_CUT, MAX_SAMPLES, SCORE_QUANTILE, sample_triples
+from .robust import INITIAL_CUT, MAX_SAMPLES, SAMPLE_BLOCK, SCORE_QUANTILE, exhaustive, sample_triples, stop_sampling
 
 
 def _masked(values, mask):
@@ -442,31 +442,52 @@ def _block_squared_lengths(object_xyz, pixel_xy, camera, positions, rotations):
     return lengths2
 
 
-def consensus_many(object_xyz, pixel_xy, rays, camera, seed=0, samples=MAX_SAMPLES):
+def consensus_many(object_xyz, pixel_xy, rays, camera, seed=0, samples=MAX_SAMPLES, pixel_sigma=1.0, stop_early=True):
     """:func:`.robust.consensus` without a threshold for P photos of n GCPs (the same seeded triples for all:
-    the single-photo solver draws them from ``seed`` and n alone)."""
+    the single-photo solver draws them from ``seed`` and n alone), in the same blocks of triples, each photo
+    stopping after the block where its own rule stops it; ``pixel_sigma`` one a-priori sigma or one per photo."""
     count, n = object_xyz.shape[:2]
     rng = np.random.default_rng(seed)
     triples = sample_triples(n, samples, rng)
-    positions, rotations = p3p(object_xyz[:, triples].reshape(-1, 3, 3), rays[:, triples].reshape(-1, 3, 3))
-    positions = positions.reshape(count, -1, 3)
-    rotations = rotations.reshape(count, -1, 3, 3)
-    keep = np.all(np.isfinite(positions), axis=2)
-    valid = keep.any(axis=1)
-    # Every pose place scored, in its photo's arrays (a place without a pose scores inf and is not chosen).
-    with np.errstate(invalid="ignore"):
-        lengths2 = _squared_lengths(object_xyz, pixel_xy, camera, positions, rotations)
     rank = min(n - 1, max(3, int(np.ceil(SCORE_QUANTILE * n)) - 1))
-    score = np.where(keep, np.partition(lengths2, rank, axis=2)[..., rank], np.inf)
-    # resect's argmin over the kept poses in order: the least score, the first on ties; the first kept pose
-    # when all score inf.
-    best = np.argmin(score, axis=1)
-    photos = np.arange(count)
-    best_score = score[photos, best]
-    best = np.where(np.isfinite(best_score), best, np.argmax(keep, axis=1))
-    position, rotation = positions[photos, best], rotations[photos, best]
-    position = np.where(valid[:, None], position, 0.0)
-    rotation = np.where(valid[:, None, None], rotation, np.eye(3))
+    support_cut2 = (INITIAL_CUT * np.broadcast_to(np.asarray(pixel_sigma, dtype=float), (count,))) ** 2
+    adaptive = stop_early and not exhaustive(n, samples)
+    best_score = np.full(count, np.inf)
+    position, rotation = np.zeros((count, 3)), np.tile(np.eye(3), (count, 1, 1))
+    support = np.zeros(count, int)
+    valid = np.zeros(count, bool)  # a pose kept so far; the first kept is the answer while every score is inf
+    active = np.ones(count, bool)
+    for start in range(0, len(triples), SAMPLE_BLOCK):
+        rows = np.flatnonzero(active)
+        if not rows.size:
+            break
+        block = triples[start:start + SAMPLE_BLOCK]
+        xyz, pixels = object_xyz[rows], pixel_xy[rows]
+        positions, rotations = p3p(xyz[:, block].reshape(-1, 3, 3), rays[rows][:, block].reshape(-1, 3, 3))
+        positions = positions.reshape(len(rows), -1, 3)
+        rotations = rotations.reshape(len(rows), -1, 3, 3)
+        keep = np.all(np.isfinite(positions), axis=2)
+        # Every pose place scored, in its photo's arrays (a place without a pose scores inf and is not chosen).
+        with np.errstate(invalid="ignore"):
+            lengths2 = _squared_lengths(xyz, pixels, camera, positions, rotations)
+        score = np.where(keep, np.partition(lengths2, rank, axis=2)[..., rank], np.inf)
+        best = np.argmin(score, axis=1)
+        local = np.arange(len(rows))
+        block_score = score[local, best]
+        first = ~valid[rows] & keep.any(axis=1)
+        better = (block_score < best_score[rows]) | first
+        # The first kept pose stands in until a finite score; a finite score replaces it (or a lower one).
+        pick = np.where(np.isfinite(block_score), best, np.argmax(keep, axis=1))
+        take = better & (first | np.isfinite(block_score))
+        photos = rows[take]
+        position[photos], rotation[photos] = positions[local[take], pick[take]], rotations[local[take], pick[take]]
+        best_score[photos] = block_score[take]
+        support[photos] = np.sum(lengths2[local[take], pick[take]] <= support_cut2[photos, None], axis=1)
+        valid[rows] |= keep.any(axis=1)
+        if adaptive:
+            drawn = start + len(block)
+            active[rows[np.isfinite(best_score[rows]) & stop_sampling(support[rows], n, drawn)]] = False
+    best_score = np.where(valid, best_score, np.inf)
     quantile = min(max((rank - 2) / max(n - 3, 1), 0.05), 0.95)
     with np.errstate(invalid="ignore"):
         sigma = np.maximum(np.sqrt(best_score / (-2.0 * np.log1p(-quantile))), SIGMA_FLOOR_PX)

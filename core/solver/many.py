@@ -258,7 +258,7 @@ def _solve_chunk(batch, camera, robust, seed, max_iterations):
 
     snooping = robust and n >= MIN_POINTS
     if robust:
-        agreed = consensus_many(local, pixels, rays, camera, seed)
+        agreed = consensus_many(local, pixels, rays, camera, seed, pixel_sigma=sigma)
         inliers, consensus_positions, consensus_rotations = agreed.inliers, agreed.positions, agreed.rotations
         drop(~agreed.valid | (inliers.sum(axis=1) < 4), "no consistent pose among the samples")
     else:

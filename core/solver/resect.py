@@ -532,7 +532,8 @@ def _solve_problem(problem, camera, robust, threshold_px, seed, max_iterations):
     if robust and n < MIN_POINTS:
         warnings.append(f"Only {n} GCPs: too few to detect blunders (at least {MIN_POINTS}); all are used.")
     elif robust:
-        inliers, threshold, consensus_pose = consensus(local_xyz, pixel_xy, rays, camera, threshold_px, seed)
+        inliers, threshold, consensus_pose = consensus(local_xyz, pixel_xy, rays, camera, threshold_px, seed,
+                                                       pixel_sigma=_median(weights[0]))
         if inliers.sum() < 4:
             raise NoValidSolutionError(
                 f"No consistent pose: at most {int(inliers.sum())} of the {n} GCPs agree within "

@@ -30,6 +30,10 @@ INITIAL_CUT = CHI2_2DOF_999  # in robust sigmas: what the consensus leaves out o
 SCORE_QUANTILE = 0.4  # the order statistic that scores a hypothesis: robust up to 60 % blunders
 MIN_POINTS = 5  # with fewer, a blunder cannot be told from a good point
 MAX_SAMPLES = 100  # at 50 % blunders, P(no clean triple among 100) = (7/8)^100 = 2e-6
+# Triples are tried in blocks of this many, and sampling stops early once the probability that no triple
+# tried was all inliers is at most STOP_PROBABILITY (what MAX_SAMPLES allows at 50 % blunders).
+SAMPLE_BLOCK = 10
+STOP_PROBABILITY = 2e-6
 SCORING_POINTS = 1000  # hypotheses are scored on at most this many GCPs, so memory stays bounded
 
 
@@ -57,38 +61,75 @@ def squared_lengths(object_xyz, pixel_xy, camera, positions, rotations):
     return _squared_lengths(object_xyz[None], pixel_xy[None], camera, positions[None], rotations[None])[0]
 
 
-def consensus(object_xyz, pixel_xy, rays, camera, threshold_px=None, seed=0, samples=MAX_SAMPLES):
-    """Inlier flags (n,) and the threshold used, from minimal-sample consensus and a refit on the inliers."""
+def stop_sampling(support, n, drawn):
+    """Whether ``drawn`` random triples of n points have made an all-inlier triple certain enough: with at least
+    ``support`` inliers each triple is all inliers with probability C(support, 3) / C(n, 3), so the probability
+    that none of them is, (1 - C(support, 3) / C(n, 3))^drawn, is at most :data:`STOP_PROBABILITY`. Arrays
+    (support, n) give an array."""
+    support = np.asarray(support, dtype=float)
+    clean = support * (support - 1) * (support - 2) / (n * (n - 1.0) * (n - 2.0))
+    return (1.0 - np.clip(clean, 0.0, 1.0)) ** drawn <= STOP_PROBABILITY
+
+
+def exhaustive(n, samples=MAX_SAMPLES):
+    """Whether :func:`sample_triples` gives every triple of n points (none drawn at random, none left out)."""
+    return n * (n - 1) * (n - 2) // 6 <= samples
+
+
+def consensus(object_xyz, pixel_xy, rays, camera, threshold_px=None, seed=0, samples=MAX_SAMPLES, pixel_sigma=1.0,
+              stop_early=True):
+    """Inlier flags (n,) and the threshold used, from minimal-sample consensus and a refit on the inliers.
+
+    The seeded triples are tried in blocks of :data:`SAMPLE_BLOCK`; after each block, when the triples are
+    random draws, sampling stops once :func:`stop_sampling` holds for the support of the best pose so far:
+    its GCPs within ``threshold_px``, or without one within :data:`INITIAL_CUT` a-priori ``pixel_sigma``
+    (never a cut from the pose's own misfit, which a pose from a triple with a blunder would make loose
+    enough to count every GCP). ``stop_early=False`` tries every triple."""
     n = len(object_xyz)
     rng = np.random.default_rng(seed)
     triples = sample_triples(n, samples, rng)
-    positions, rotations = p3p(object_xyz[triples], rays[triples])
-    positions = positions.reshape(-1, 3)
-    rotations = rotations.reshape(-1, 3, 3)
-    keep = np.all(np.isfinite(positions), axis=1)
-    positions, rotations = positions[keep], rotations[keep]
-    if len(positions) == 0:
+    scored = np.arange(n) if n <= SCORING_POINTS else np.sort(rng.choice(n, SCORING_POINTS, replace=False))
+    m = len(scored)
+    rank = min(m - 1, max(3, int(np.ceil(SCORE_QUANTILE * m)) - 1))
+    support_cut2 = (threshold_px if threshold_px is not None else INITIAL_CUT * pixel_sigma) ** 2
+    adaptive = stop_early and not exhaustive(n, samples)
+    best_score, position, rotation, first_kept = np.inf, None, None, None
+    for start in range(0, len(triples), SAMPLE_BLOCK):
+        block = triples[start:start + SAMPLE_BLOCK]
+        positions, rotations = p3p(object_xyz[block], rays[block])
+        positions = positions.reshape(-1, 3)
+        rotations = rotations.reshape(-1, 3, 3)
+        keep = np.all(np.isfinite(positions), axis=1)
+        positions, rotations = positions[keep], rotations[keep]
+        if not len(positions):
+            continue
+        if first_kept is None:
+            first_kept = (positions[0], rotations[0])
+        lengths2 = squared_lengths(object_xyz[scored], pixel_xy[scored], camera, positions, rotations)
+        if threshold_px is None:
+            # Least quantile of squares: the 40 % order statistic (not the median, which breaks down at 50 %
+            # blunders), but never one of the three sample points, whose residuals are zero by construction.
+            score = np.partition(lengths2, rank, axis=1)[:, rank]
+        else:
+            score = np.sum(np.minimum(lengths2, threshold_px**2), axis=1)
+        best = int(np.argmin(score))
+        if score[best] < best_score:  # the first of equal scores, over the blocks as within one
+            best_score, position, rotation = float(score[best]), positions[best], rotations[best]
+            support = int(np.sum(lengths2[best] <= support_cut2))
+        if adaptive and np.isfinite(best_score) and stop_sampling(support, m, start + len(block)):
+            break
+    if first_kept is None:
         raise NoValidSolutionError(
             f"None of {len(triples)} samples of three GCPs gives a pose with them in front of the camera: check "
             "the pixel coordinates (column, row from the top-left corner), the focal length and the GCP list."
         )
-    scored = np.arange(n) if n <= SCORING_POINTS else np.sort(rng.choice(n, SCORING_POINTS, replace=False))
-    lengths2 = squared_lengths(object_xyz[scored], pixel_xy[scored], camera, positions, rotations)
-    m = len(scored)
-    if threshold_px is None:
-        # Least quantile of squares: the 40 % order statistic (not the median, which breaks down at 50 %
-        # blunders), but never one of the three sample points, whose residuals are zero by construction.
-        rank = min(m - 1, max(3, int(np.ceil(SCORE_QUANTILE * m)) - 1))
-        score = np.partition(lengths2, rank, axis=1)[:, rank]
-    else:
-        score = np.sum(np.minimum(lengths2, threshold_px**2), axis=1)
-    best = int(np.argmin(score))
-    position, rotation = positions[best], rotations[best]
+    if position is None:  # every pose scores inf: the first kept, as an argmin over all of them gives it
+        position, rotation = first_kept
     if threshold_px is None:
         # |r|^2 / sigma^2 is chi-square with 2 degrees of freedom: its q-quantile is -2 ln(1 - q), with q
         # the rank's quantile among the points other than the sample's three.
         quantile = min(max((rank - 2) / max(m - 3, 1), 0.05), 0.95)
-        sigma = max(float(np.sqrt(score[best] / (-2.0 * np.log1p(-quantile)))), SIGMA_FLOOR_PX)
+        sigma = max(float(np.sqrt(best_score / (-2.0 * np.log1p(-quantile)))), SIGMA_FLOOR_PX)
         threshold = INITIAL_CUT * sigma
     else:
         threshold = threshold_px
