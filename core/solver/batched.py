@@ -27,7 +27,8 @@ from .adjustment import BLUNDER_ALPHA, GLOBAL_CONFIDENCE, SIGMA_FLOOR_PX, invers
 from .inner_product import MAX_HALVINGS, RELATIVE_DECREASE, pair_residuals
 from .p3p import p3p
 from .refine import projection_jacobian
-from .robust import INITIAL_CUT, MAX_SAMPLES, SAMPLE_BLOCK, SCORE_QUANTILE, exhaustive, sample_triples, stop_sampling
+from .robust import (INITIAL_CUT, MAX_SAMPLES, SCORE_QUANTILE, exhaustive, sample_blocks, sample_triples,
+                     stop_sampling)
 
 
 def _masked(values, mask):
@@ -457,11 +458,11 @@ def consensus_many(object_xyz, pixel_xy, rays, camera, seed=0, samples=MAX_SAMPL
     support = np.zeros(count, int)
     valid = np.zeros(count, bool)  # a pose kept so far; the first kept is the answer while every score is inf
     active = np.ones(count, bool)
-    for start in range(0, len(triples), SAMPLE_BLOCK):
+    for start, end in sample_blocks(len(triples)):
         rows = np.flatnonzero(active)
         if not rows.size:
             break
-        block = triples[start:start + SAMPLE_BLOCK]
+        block = triples[start:end]
         xyz, pixels = object_xyz[rows], pixel_xy[rows]
         positions, rotations = p3p(xyz[:, block].reshape(-1, 3, 3), rays[rows][:, block].reshape(-1, 3, 3))
         positions = positions.reshape(len(rows), -1, 3)
@@ -485,7 +486,7 @@ def consensus_many(object_xyz, pixel_xy, rays, camera, seed=0, samples=MAX_SAMPL
         support[photos] = np.sum(lengths2[local[take], pick[take]] <= support_cut2[photos, None], axis=1)
         valid[rows] |= keep.any(axis=1)
         if adaptive:
-            drawn = start + len(block)
+            drawn = end
             active[rows[np.isfinite(best_score[rows]) & stop_sampling(support[rows], n, drawn)]] = False
     best_score = np.where(valid, best_score, np.inf)
     quantile = min(max((rank - 2) / max(n - 3, 1), 0.05), 0.95)

@@ -32,9 +32,10 @@ INITIAL_CUT = CHI2_2DOF_999  # in robust sigmas: what the consensus leaves out o
 SCORE_QUANTILE = 0.4  # the order statistic that scores a hypothesis: robust up to 60 % blunders
 MIN_POINTS = 5  # with fewer, a blunder cannot be told from a good point
 MAX_SAMPLES = 100  # at 50 % blunders, P(no clean triple among 100) = (7/8)^100 = 2e-6
-# Triples are tried in blocks of this many, and sampling stops early once the probability that no triple
-# tried was all inliers is at most STOP_PROBABILITY (what MAX_SAMPLES allows at 50 % blunders).
-SAMPLE_BLOCK = 10
+# Triples are tried in blocks ending at these counts (doubling: few blocks, so few calls per photo), and
+# sampling stops after a block once the probability that no triple tried was all inliers is at most
+# STOP_PROBABILITY (what MAX_SAMPLES allows at 50 % blunders).
+SAMPLE_BLOCKS = (10, 20, 40)
 STOP_PROBABILITY = 2e-6
 SCORING_POINTS = 1000  # hypotheses are scored on at most this many GCPs, so memory stays bounded
 
@@ -73,6 +74,12 @@ def stop_sampling(support, n, drawn):
     return (1.0 - np.clip(clean, 0.0, 1.0)) ** drawn <= STOP_PROBABILITY
 
 
+def sample_blocks(count):
+    """(start, end) of the blocks of ``count`` triples: ending at :data:`SAMPLE_BLOCKS`, then at ``count``."""
+    ends = [end for end in SAMPLE_BLOCKS if end < count] + [count]
+    return list(zip([0] + ends[:-1], ends))
+
+
 def exhaustive(n, samples=MAX_SAMPLES):
     """Whether :func:`sample_triples` gives every triple of n points (none drawn at random, none left out)."""
     return n * (n - 1) * (n - 2) // 6 <= samples
@@ -82,7 +89,7 @@ def consensus(object_xyz, pixel_xy, rays, camera, threshold_px=None, seed=0, sam
               stop_early=True):
     """Inlier flags (n,) and the threshold used, from minimal-sample consensus and a refit on the inliers.
 
-    The seeded triples are tried in blocks of :data:`SAMPLE_BLOCK`; after each block, when the triples are
+    The seeded triples are tried in the blocks of :func:`sample_blocks`; after each block, when the triples are
     random draws, sampling stops once :func:`stop_sampling` holds for the support of the best pose so far:
     its GCPs within ``threshold_px``, or without one within :data:`INITIAL_CUT` a-priori ``pixel_sigma``
     (never a cut from the pose's own misfit, which a pose from a triple with a blunder would make loose
@@ -96,11 +103,11 @@ def consensus(object_xyz, pixel_xy, rays, camera, threshold_px=None, seed=0, sam
     support_cut2 = (threshold_px if threshold_px is not None else INITIAL_CUT * pixel_sigma) ** 2
     adaptive = stop_early and not exhaustive(n, samples)
     best_score, position, rotation, first_kept = np.inf, None, None, None
-    for start in range(0, len(triples), SAMPLE_BLOCK):
-        block = triples[start:start + SAMPLE_BLOCK]
-        positions, rotations = p3p(object_xyz[block], rays[block])
-        positions = positions.reshape(-1, 3)
-        rotations = rotations.reshape(-1, 3, 3)
+    # Every triple's poses in one call (a call's fixed cost is most of it), scored block by block.
+    all_positions, all_rotations = p3p(object_xyz[triples], rays[triples])
+    for start, end in sample_blocks(len(triples)):
+        positions = all_positions[start:end].reshape(-1, 3)
+        rotations = all_rotations[start:end].reshape(-1, 3, 3)
         keep = np.all(np.isfinite(positions), axis=1)
         positions, rotations = positions[keep], rotations[keep]
         if not len(positions):
@@ -118,7 +125,7 @@ def consensus(object_xyz, pixel_xy, rays, camera, threshold_px=None, seed=0, sam
         if score[best] < best_score:  # the first of equal scores, over the blocks as within one
             best_score, position, rotation = float(score[best]), positions[best], rotations[best]
             support = int(np.sum(lengths2[best] <= support_cut2))
-        if adaptive and np.isfinite(best_score) and stop_sampling(support, m, start + len(block)):
+        if adaptive and np.isfinite(best_score) and stop_sampling(support, m, end):
             break
     if first_kept is None:
         raise NoValidSolutionError(
