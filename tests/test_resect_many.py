@@ -26,6 +26,13 @@ def _scenes(seed, count, blunders):
     return scenes
 
 
+def _resect_or_refusal(xyz, pixels, camera, robust):
+    try:
+        return resect(xyz, pixels, camera, robust=robust)
+    except ResectionError as error:
+        return error
+
+
 def _same(single, batched, radius):
     assert type(single) is type(batched)
     if isinstance(single, ResectionError):
@@ -52,10 +59,7 @@ def test_resect_many_gives_every_photo_resects_answer(robust):
                           stats=stats)
     assert stats["arrays"] >= 80, stats  # most photos take the arrays; the rest are resect's by construction
     for (camera, xyz, pixels), answer in zip(scenes, batched):
-        try:
-            single = resect(xyz, pixels, camera, robust=robust)
-        except ResectionError as error:
-            single = error
+        single = _resect_or_refusal(xyz, pixels, camera, robust)
         _same(single, answer, np.sqrt(np.mean(np.sum((xyz - xyz.mean(axis=0)) ** 2, axis=1))))
 
 
@@ -185,10 +189,7 @@ def test_resect_many_runs_resects_further_rounds_of_starts_in_the_arrays(robust)
     looked_again = 0
     diagonal = np.hypot(scenes[0][0].width, scenes[0][0].height)
     for (camera, xyz, pixels), answer in zip(scenes, batched):
-        try:
-            single = resect(xyz, pixels, camera, robust=robust)
-        except ResectionError as error:
-            single = error
+        single = _resect_or_refusal(xyz, pixels, camera, robust)
         _same(single, answer, np.sqrt(np.mean(np.sum((xyz - xyz.mean(axis=0)) ** 2, axis=1))))
         # Photos whose best fit is loose (without robust estimation they are refused as implausible, with the
         # RMSE in the words) or that keep fewer than 8 GCPs: their first fit got the further rounds.
