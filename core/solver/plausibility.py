@@ -81,7 +81,7 @@ def _diagnosis_bound(dof, global_bound):
 
 
 def misfit_text(result):
-    return (f"sigma0 = {result.sigma0_px:.3g} px against the a-priori {np.median(result.pixel_sigma_px):.3g} px "
+    return (f"sigma0 = {result.sigma0_px:.3g} px against the a-priori {_typical_sigma(result):.3g} px "
             f"(variance factor {result.variance_factor:.3g}, above its {100 * result.global_confidence:g} % bound "
             f"{result.global_bounds[1]:.3g}), RMSE {result.rmse_px:.3g} px")
 
@@ -174,7 +174,7 @@ def check(result, local_xyz, pixel_xy, camera, solve, robust):
                         f"with it the residuals fall to {100 * ratio:.2g} % of the {misfit_text(result)}. Check the "
                         "focal length, the pixel size and their units (mm against micrometres, a 35 mm-equivalent "
                         "focal length), and that the camera's image size is the photo's.", cause="focal length")
-    ratio = result.sigma0_px / np.median(result.pixel_sigma_px)
+    ratio = result.sigma0_px / _typical_sigma(result)
     if np.isfinite(ratio) and ratio > MAX_SIGMA_RATIO:
         raise ImplausiblePoseError(
             f"No consistent pose: the best pose misses the {result.n_inliers} GCPs it was fitted on far more than "
@@ -196,3 +196,10 @@ def check(result, local_xyz, pixel_xy, camera, solve, robust):
             "control in another datum or epoch), or the pixels are rougher than stated (give pixel_sigma_px, "
             "PIXEL_SIGMA). The precision reported is scaled to the residuals.")
     return result
+
+
+def _typical_sigma(result):
+    """The median a-priori pixel sigma of the GCPs: the common value itself when they share one (the usual
+    case), without the sort of numpy's median."""
+    sigma = np.asarray(result.pixel_sigma_px, dtype=float).reshape(-1)
+    return sigma[0] if np.all(sigma == sigma[0]) else np.median(sigma)
