@@ -142,10 +142,12 @@ def _prepare(gcps, camera, crs, dem, robust, threshold_px, initial_position, ima
     return _Photo(control, prior, hint, solve, dem, robust, initial_position)
 
 
-def _conclude(photo, result, terms=None):
+def _conclude(photo, result, terms=None, cast_footprint=True):
     """The :class:`OrientationResult` of the solver's ``result`` (or refusal) for ``photo``: the checks of the
     pose in map terms, then the pose, its precision, footprint and check points on the map. ``terms``: the
-    pose's :class:`_MapTerms` when :func:`_map_terms_many` made them with other photos' (else made here)."""
+    pose's :class:`_MapTerms` when :func:`_map_terms_many` made them with other photos' (else made here).
+    ``cast_footprint=False`` leaves the footprint None, for :func:`_footprints_many` to cast with other photos'
+    (the last step that adds to the warnings for a photo without priors)."""
     control = photo.control
     gcps, camera, crs, frame, local_xyz = control.gcps, control.camera, control.crs, control.frame, control.local_xyz
     warnings, robust, dem, prior, solve = control.warnings, photo.robust, photo.dem, photo.prior, dict(photo.solve)
@@ -197,14 +199,10 @@ def _conclude(photo, result, terms=None):
         frame=frame,
         resection=result,
     )
-    position_local = np.asarray(result.position, dtype=float)
     orientation.ground_distance_m = terms.ground_distance_m
-    try:
-        orientation.footprint = _footprint(orientation, frame, position_local, np.asarray(result.rotation, dtype=float),
-                                           local_xyz, dem, warnings)
-    except InputError as error:  # the pose stands without its outline on the ground
-        warnings.append(f"No footprint is given: {error}")
-        orientation.footprint = None
+    orientation.footprint = None
+    if cast_footprint:
+        _attach_footprint(orientation, photo)
     orientation.check_points = check_point_errors(control.checks, camera, frame, result)
     if result.calibration is not None:
         orientation.calibration = _calibration_in_map_terms(result.calibration, frame, pose.position, result)
@@ -215,6 +213,19 @@ def _conclude(photo, result, terms=None):
         orientation.priors = prior_report(prior, result, frame, pose.opk_deg, pose.opk_enu_deg)
         orientation.priors["direct_check"] = prior_pose_check(prior, orientation, frame, local_xyz)
     return orientation
+
+
+def _attach_footprint(orientation, photo):
+    """The photo's footprint (:func:`_footprint`) set on ``orientation``; None with a warning saying why when
+    it cannot be cast."""
+    control, result = photo.control, orientation.resection
+    try:
+        orientation.footprint = _footprint(orientation, control.frame, np.asarray(result.position, dtype=float),
+                                           np.asarray(result.rotation, dtype=float), control.local_xyz, photo.dem,
+                                           orientation.warnings)
+    except InputError as error:  # the pose stands without its outline on the ground
+        orientation.warnings.append(f"No footprint is given: {error}")
+        orientation.footprint = None
 
 
 def _calibration_in_map_terms(calibration, frame, position, result):
@@ -317,12 +328,78 @@ def orient_many(jobs, options):
         terms = dict(zip(posed, _map_terms_many([photos[k].control.frame for k in posed], [solved[k] for k in posed])))
     except ResectionError:  # one photo's geodesy fails: each photo's on its own, so that it costs that photo only
         terms = {}
+    together = []
     for k, result in solved.items():
+        photo = photos[k]
+        # Footprints on the mean control height, cast with the chunk's others (a DEM's, and a photo with
+        # priors, whose checks follow the footprint, each on its own).
+        with_others = photo.dem is None and photo.prior is None and not photo.control.frame.is_local
         try:
-            answers[k] = _conclude(photos[k], result, terms.get(k))
+            answers[k] = _conclude(photo, result, terms.get(k), cast_footprint=not with_others)
         except ResectionError as refusal:
             answers[k] = refusal
+        else:
+            if with_others:
+                together.append(k)
+    _footprints_many([answers[k] for k in together], [photos[k] for k in together])
     return answers
+
+
+def _footprints_many(orientations, photos):
+    """The footprints of many photos on their mean control heights (:func:`_footprint`'s), their border rays
+    cast for all the photos of a CRS at once (:func:`~.products.ground.cast_many_on_constant`), the rings'
+    geographic coordinates in one PROJ call per CRS; a photo whose rays that cast does not bring down (and every
+    photo of a CRS whose PROJ calls fail) is cast on its own."""
+    groups = {}
+    for orientation, photo in zip(orientations, photos):
+        groups.setdefault(id(photo.control.frame._map_to_geographic), []).append((orientation, photo))
+    for members in groups.values():
+        try:
+            rings = _footprint_rings_many([o for o, _ in members])
+        except InputError:
+            rings = [None] * len(members)
+        cast = [k for k, ring in enumerate(rings) if ring is not None]
+        lon_lat = []
+        if cast:
+            frame = members[cast[0]][1].control.frame
+            lon_lat = frame.map_to_geographic(np.stack([rings[k] for k in cast])).reshape(len(cast), -1, 3)
+        found = dict(zip(cast, lon_lat))
+        for k, (orientation, photo) in enumerate(members):
+            if k not in found:
+                _attach_footprint(orientation, photo)
+                continue
+            ring_map, closed = rings[k], np.vstack([rings[k], rings[k][:1]])
+            area, perimeter = _geodesic(photo.control.frame).polygon_area_perimeter(found[k][:, 0], found[k][:, 1])
+            orientation.footprint = {
+                "surface": f"the mean control height ({orientation.mean_control_height:.3f})",
+                "ring": closed.tolist(),
+                "area_m2": float(abs(area)),
+                "perimeter_m": float(perimeter),
+                "area_on": "the ellipsoid of the GCP CRS (GeographicLib geodesic polygon)",
+                "ring_lonlat": np.vstack([found[k][:, :2], found[k][:1, :2]]).tolist(),
+            }
+
+
+def _footprint_rings_many(orientations):
+    """The border rings (map x, y and the orientation's heights, (n, 3) each; None for a photo the cast does
+    not bring down) of photos sharing a CRS, on their mean control heights."""
+    from .geodesy.photo_frame import PhotoFrame, PhotoFrames
+    from .products.ground import cast_many_on_constant
+
+    frames = PhotoFrames(PhotoFrame(orientations[0]), [o.position for o in orientations], [o.world_to_camera for o in orientations])
+    camera_rays = {}
+    for orientation in orientations:
+        if id(orientation.camera) not in camera_rays:
+            camera_rays[id(orientation.camera)] = orientation.camera.pixel_to_ray(_border_pixels(orientation.camera))
+    rays = np.stack([camera_rays[id(o.camera)] for o in orientations]) @ frames.local_to_camera
+    heights = np.array([o.mean_control_height for o in orientations])
+    model = frames.orientation_heights
+    if not model.identity:  # as constant_surface: the height's ellipsoidal value at each camera's nadir
+        heights = model.ellipsoidal(frames.positions[:, 0], frames.positions[:, 1], heights)
+    points, ok = cast_many_on_constant(frames, heights, rays)
+    if not model.identity and ok.any():  # as to_map_heights
+        points[ok, :, 2] = model.from_ellipsoidal(points[ok, :, 0], points[ok, :, 1], points[ok, :, 2])
+    return [points[k] if ok[k] else None for k in range(len(orientations))]
 
 
 def _prior_arguments(options, image):

@@ -237,6 +237,75 @@ class PhotoFrame:
         return terms[:3], terms[3:]
 
 
+class PhotoFrames:
+    """The :class:`PhotoFrame` of many photos in one CRS as arrays over the photos: what casting their rays on
+    a constant height asks of each photo's frame, by the same steps, with a few PROJ calls for all of them.
+
+    ``template``: the :class:`PhotoFrame` of one of the photos (its CRS's transformers and height model serve
+    all); ``positions`` (k, 3) each camera's map position, ``world_to_camera`` (k, 3, 3) its rotation (as
+    ``PhotoFrame`` takes them). Needs a CRS (``template.crs`` not None).
+    """
+
+    def __init__(self, template, positions, world_to_camera):
+        from .frames import _GRID_STEP, polar_rotations
+
+        self.template = template
+        local = template.local
+        self._geocentric = local._geographic_to_local._geocentric
+        self.positions = np.asarray(positions, dtype=float).reshape(-1, 3)
+        origins_map = template._scaled(self.positions)
+        self.origin_geographic = LocalFrame._apply(local._map_to_geographic, origins_map)
+        self._origins, self._rotations = self._topocentric(self.origin_geographic)
+        count = len(self.positions)
+        if template.horizontal.is_geographic:
+            # East-north-up at each frame's own origin: its own axes.
+            grid_to_local = np.broadcast_to(np.eye(3), (count, 3, 3))
+        else:
+            # d(local)/d(map) at each origin by central differences, as LocalFrame._local_jacobian.
+            step = np.full(3, _GRID_STEP)
+            offsets = np.vstack([np.diag(step), -np.diag(step)])
+            points = (origins_map[:, None, :] + offsets[None]).reshape(-1, 3)
+            geographic = LocalFrame._apply(local._map_to_geographic, points).reshape(count, 6, 3)
+            moved = self._to_local(geographic)
+            jacobian = np.swapaxes((moved[:, :3] - moved[:, 3:]) / (2.0 * step[None, :, None]), 1, 2)
+            grid_to_local = polar_rotations(jacobian)
+        self.local_to_camera = np.asarray(world_to_camera, dtype=float) @ np.swapaxes(grid_to_local, 1, 2)
+        self.camera_height = self.origin_geographic[:, 2].copy()
+        self.orientation_heights = template.orientation_heights
+
+    def _topocentric(self, lon_lat_h):
+        """Geocentric origins (k, 3) and rotations (k, 3, 3; rows east, north, up) of topocentric frames at
+        geographic points, as :class:`~.frames._Topocentric` makes them."""
+        origins = LocalFrame._apply(self._geocentric, lon_lat_h)
+        lon, lat = np.radians(lon_lat_h[:, 0]), np.radians(lon_lat_h[:, 1])
+        rotations = np.stack([
+            np.stack([-np.sin(lon), np.cos(lon), np.zeros_like(lon)], axis=-1),
+            np.stack([-np.sin(lat) * np.cos(lon), -np.sin(lat) * np.sin(lon), np.cos(lat)], axis=-1),
+            np.stack([np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat)], axis=-1),
+        ], axis=-2)
+        return origins, rotations
+
+    def _to_local(self, geographic, photos=None):
+        """Geographic points (m, n, 3) of the photos ``photos`` (m,; default all) -> each one's local (m, n, 3)."""
+        photos = slice(None) if photos is None else photos
+        ecef = LocalFrame._apply(self._geocentric, geographic)
+        return np.einsum("knj,kij->kni", ecef - self._origins[photos, None, :], self._rotations[photos])
+
+    def local_to_geographic(self, local_xyz, photos=None):
+        """Local points (m, n, 3) of the photos ``photos`` (m,; default all) -> longitude, latitude, ellipsoidal
+        height (m, n, 3), as each photo's ``local.local_to_geographic``."""
+        photos = slice(None) if photos is None else photos
+        ecef = np.einsum("kni,kij->knj", local_xyz, self._rotations[photos]) + self._origins[photos, None, :]
+        return LocalFrame._apply(self._geocentric, ecef, direction="INVERSE")
+
+    def local_to_ellipsoidal(self, local_xyz, photos=None):
+        """Local points (m, n, 3) -> map x, y and ellipsoidal height (m, n, 3), as each photo's
+        :meth:`PhotoFrame.local_to_ellipsoidal`."""
+        lon_lat_h = self.local_to_geographic(local_xyz, photos)
+        x, y = transform_arrays(self.template._to_lon_lat, lon_lat_h[..., 0], lon_lat_h[..., 1], direction="INVERSE")
+        return np.stack([x, y, lon_lat_h[..., 2]], axis=-1)
+
+
 @functools.lru_cache(maxsize=32)
 def _vertical_transformer(horizontal_wkt, vertical_wkt, geographic_wkt):
     """(transformer, None) from heights in a vertical CRS over a horizontal one to ellipsoidal heights, or

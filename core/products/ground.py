@@ -639,6 +639,44 @@ def _cast_few_on_constant(frame, height, rays):
     return None
 
 
+def cast_many_on_constant(frames, heights, rays):
+    """:func:`_cast_few_on_constant` of many photos at once: rays (k, n, 3) of the k photos of ``frames`` (a
+    :class:`~resection.core.geodesy.photo_frame.PhotoFrames`), each in its photo's local frame, met with each
+    photo's ellipsoidal height (k,) by the same Newton iteration, photo by photo (a photo stops when its own
+    steps are below the tolerance), through one PROJ call per step for the photos still going. Returns the
+    points (k, n, 3: map x, y, ellipsoidal height) and ``ok`` (k,): False for the photos
+    :func:`_cast_few_on_constant` gives None for (their points NaN)."""
+    heights = np.asarray(heights, dtype=float)
+    count = len(heights)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        distance = (heights - frames.camera_height)[:, None] / rays[..., 2]  # on a flat Earth: the start
+    ok = np.all(np.isfinite(distance) & (distance > 0), axis=1)
+    points = np.full(rays.shape, np.nan)
+    active = np.flatnonzero(ok)
+    for _ in range(8):
+        if not len(active):
+            break
+        ray, along = rays[active], distance[active]
+        # The distances and their metre further on, in one call (as the photo-by-photo cast makes them in two).
+        both = frames.local_to_geographic(np.concatenate([along[..., None] * ray, (along + 1.0)[..., None] * ray],
+                                                         axis=1), active)[..., 2]
+        at, slope = both[:, :ray.shape[1]], both[:, ray.shape[1]:] - both[:, :ray.shape[1]]
+        falling = np.all(slope < 0, axis=1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = (heights[active, None] - at) / slope
+        along = along + step
+        going = falling & np.all(along > 0, axis=1)
+        distance[active] = along
+        ok[active[~going]] = False
+        converged = going & (np.max(np.abs(step), axis=1) < NEWTON_TOLERANCE_M)
+        done = active[converged]
+        if len(done):
+            points[done] = frames.local_to_ellipsoidal(distance[done, :, None] * rays[done], done)
+        active = active[going & ~converged]
+    ok[active] = False  # not converged in eight steps
+    return points, ok
+
+
 def pixel_to_ground(orientation, pixel_xy, surface, frame=None):
     """Ground points (n, 3) in the orientation's CRS (its own heights) seen at photo pixels (n, 2)
     (GDAL convention), and the status of each (HIT, ABOVE_HORIZON, MISSED)."""
