@@ -198,6 +198,7 @@ def _conclude(photo, result, terms=None, cast_footprint=True):
         threshold_px=threshold,
         frame=frame,
         resection=result,
+        local_xyz=local_xyz,
     )
     orientation.ground_distance_m = terms.ground_distance_m
     orientation.footprint = None

@@ -55,6 +55,7 @@ was placed from its priors without GCPs) states the expected accuracy on the gro
 :mod:`resection.core.io.fiducials`): the scan-to-film transform and each fiducial mark's residual.
 """
 
+import functools
 import math
 import re
 from dataclasses import dataclass, field
@@ -63,7 +64,7 @@ from typing import List, Optional
 
 import numpy as np
 
-from .geodesy.frames import crs_label
+from .geodesy.frames import crs_label, per_crs
 from .io.json_text import to_json
 
 REPORT_KEYS = (
@@ -73,8 +74,9 @@ REPORT_KEYS = (
 SOFTWARE_NAME = "Resection"
 
 
+@functools.lru_cache(maxsize=1)
 def software_version():
-    """The plugin's version from metadata.txt (the repository root is the plugin folder)."""
+    """The plugin's version from metadata.txt (the repository root is the plugin folder), read once."""
     metadata = Path(__file__).resolve().parent.parent / "metadata.txt"
     try:
         match = re.search(r"^version\s*=\s*(\S+)", metadata.read_text(encoding="utf-8"), re.MULTILINE)
@@ -113,6 +115,16 @@ def _finite_or_none(listed):
 
 def _triple(values, names):
     return {name: _number(v) for name, v in zip(names, np.asarray(values, dtype=float).reshape(-1))}
+
+
+def _crs_dict(crs):
+    """The report's ``crs`` (kept per CRS: PROJ's authority search takes milliseconds)."""
+    authority = crs.to_authority(min_confidence=90)
+    return {
+        "wkt": crs.to_wkt(),
+        "authority": f"{authority[0]}:{authority[1]}" if authority else (crs.srs if crs.srs else None),
+        "name": crs_label(crs),
+    }
 
 
 @dataclass
@@ -159,6 +171,8 @@ class OrientationResult:
     interior: Optional[dict] = None
     direct_georeferencing: Optional[dict] = None
     ground_height: Optional[float] = None
+    # The GCPs in ``frame`` as the solver took them (else carried there again for the report's statistics).
+    local_xyz: Optional[np.ndarray] = field(default=None, repr=False)
 
     @property
     def n_gcps(self):
@@ -183,12 +197,7 @@ class OrientationResult:
     def crs_dict(self):
         if self.crs is None:
             return None
-        authority = self.crs.to_authority(min_confidence=90)
-        return {
-            "wkt": self.crs.to_wkt(),
-            "authority": f"{authority[0]}:{authority[1]}" if authority else (self.crs.srs if self.crs.srs else None),
-            "name": crs_label(self.crs),
-        }
+        return dict(per_crs(self.crs, "report", lambda: _crs_dict(self.crs)))
 
     def to_dict(self):
         """The report as JSON-ready builtins (NaN as null)."""
@@ -198,13 +207,15 @@ class OrientationResult:
         xyz = _numbers(self.gcps.map_xyz)
         residuals = _numbers(np.asarray(self.residuals_px, dtype=float).reshape(-1, 2))
         inliers = np.asarray(self.inliers, dtype=bool).tolist()
-        gcps = [
-            {"id": point.id, "col": col_row[0], "row": col_row[1], "x": map_xyz[0], "y": map_xyz[1], "z": map_xyz[2],
-             "residual_px": residual, "inlier": inlier}
-            for point, col_row, map_xyz, residual, inlier in zip(self.gcps.points, pixel, xyz, residuals, inliers)
-        ]
-        for entry, extra in zip(gcps, self._gcp_statistics()):
-            entry.update(extra)
+        names = ["id", "col", "row", "x", "y", "z", "residual_px", "inlier"]
+        columns = [[point.id for point in self.gcps.points], [p[0] for p in pixel], [p[1] for p in pixel],
+                   [p[0] for p in xyz], [p[1] for p in xyz], [p[2] for p in xyz], residuals, inliers]
+        statistics = self._gcp_statistics()
+        if statistics is not None:
+            names += list(statistics)
+            columns += list(statistics.values())
+        # One dict per GCP, made from the columns.
+        gcps = [dict(zip(names, row)) for row in zip(*columns)]
         return {
             "crs": self.crs_dict(),
             "position": _triple(self.position, ("x", "y", "z")),
@@ -308,15 +319,17 @@ class OrientationResult:
         }
 
     def _gcp_statistics(self):
-        """Per GCP: the weights, redundancy, standardised residual, test and decision, the residual on the
-        ground (metres east, north at the GCP's height) and the ground correction (weighted control)."""
+        """Per GCP, as columns ({key: [value per GCP]}; None without them): the weights, redundancy,
+        standardised residual, test and decision, the residual on the ground (metres east, north at the GCP's
+        height) and the ground correction (weighted control)."""
         result = self.resection
         n = len(self.gcps.points)
         if result is None or getattr(result, "redundancy", None) is None or len(result.inliers) != n:
-            return [{} for _ in range(n)]
+            return None
         position = np.asarray(result.position, dtype=float)
         rotation = np.asarray(result.rotation, dtype=float)
-        local = self.frame.map_to_local(self.gcps.map_xyz) if self.frame is not None else self.gcps.map_xyz
+        local = (self.local_xyz if self.local_xyz is not None else
+                 self.frame.map_to_local(self.gcps.map_xyz) if self.frame is not None else self.gcps.map_xyz)
         rays = self.camera.pixel_to_ray(self.gcps.pixel_xy) @ rotation
         object_sigma = result.object_sigma if result.object_sigma is not None else np.zeros((n, 3))
         # The observed ray cast to the GCP's height, where it reaches it in front of the camera.
@@ -326,16 +339,15 @@ class OrientationResult:
         hits = ~level & (t > 0)
         grounds = _numbers((position + t[:, None] * rays - local)[:, :2])
         decisions = list(result.decisions[:n]) + [None] * (n - len(result.decisions[:n]))
-        columns = zip(_numbers(result.pixel_sigma_px), _numbers(object_sigma[:, 0]), _numbers(object_sigma[:, 2]),
-                      _numbers(result.redundancy), _numbers(np.asarray(result.standardised_residuals, dtype=float)),
-                      _numbers(result.test_values), _numbers(result.critical_values), decisions, grounds,
-                      hits.tolist(), _numbers(np.asarray(result.ground_corrections, dtype=float)))
-        return [{
-            "sigma_px": sigma_px, "sigma_xy_m": sigma_xy, "sigma_z_m": sigma_z, "redundancy": redundancy,
-            "standardised_residual": standardised, "test_value": test, "critical_value": critical,
-            "decision": decision, "residual_ground_m": ground if hit else [None, None], "ground_correction_m": correction,
-        } for (sigma_px, sigma_xy, sigma_z, redundancy, standardised, test, critical, decision, ground, hit,
-               correction) in columns]
+        return {
+            "sigma_px": _numbers(result.pixel_sigma_px), "sigma_xy_m": _numbers(object_sigma[:, 0]),
+            "sigma_z_m": _numbers(object_sigma[:, 2]), "redundancy": _numbers(result.redundancy),
+            "standardised_residual": _numbers(np.asarray(result.standardised_residuals, dtype=float)),
+            "test_value": _numbers(result.test_values), "critical_value": _numbers(result.critical_values),
+            "decision": decisions,
+            "residual_ground_m": [ground if hit else [None, None] for ground, hit in zip(grounds, hits.tolist())],
+            "ground_correction_m": _numbers(np.asarray(result.ground_corrections, dtype=float)),
+        }
 
     def to_json(self, indent=2):
         return to_json(self.to_dict(), indent=indent)

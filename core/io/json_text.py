@@ -45,6 +45,36 @@ def _clean(value):
 _COMPACT = json.JSONEncoder(allow_nan=False, separators=(", ", ": "), default=_builtin)
 
 
+def _compact_function():
+    """``_COMPACT.encode`` of one value, through one C encoder made once (``encode`` makes one per call, which is
+    most of its cost on a GCP row); the encode itself where the json module has no C encoder."""
+    make = getattr(json.encoder, "c_make_encoder", None)
+    if make is None:
+        return _COMPACT.encode
+    encoder = make(None, _builtin, json.encoder.encode_basestring_ascii, None, ": ", ", ", False, False, False)
+
+    def encode(value):
+        if isinstance(value, str):
+            return json.encoder.encode_basestring_ascii(value)
+        return "".join(encoder(value, 0))
+
+    return encode
+
+
+_encode = _compact_function()
+# Keys' text, kept (a report's keys are a few dozen names).
+_KEY_TEXT = {}
+
+
+def _key_text(key):
+    text = _KEY_TEXT.get(key)
+    if text is None:
+        if len(_KEY_TEXT) > 4096:
+            _KEY_TEXT.clear()
+        text = _KEY_TEXT[key] = _encode(str(key)) + ": "
+    return text
+
+
 def _layout(value, level, indent, parts):
     """Append the text of ``value`` at ``level`` to ``parts`` (see the module's docstring)."""
     if isinstance(value, np.ndarray):
@@ -53,13 +83,13 @@ def _layout(value, level, indent, parts):
         inner = "\n" + " " * (indent * (level + 1))
         parts.append("{")
         for position, (key, item) in enumerate(value.items()):
-            parts.append(("," if position else "") + inner + _COMPACT.encode(str(key)) + ": ")
+            parts.append(("," if position else "") + inner + _key_text(key))
             _layout(item, level + 1, indent, parts)
         parts.append("\n" + " " * (indent * level) + "}")
     elif (level < LAYOUT_LEVELS and isinstance(value, list) and value
           and all(isinstance(item, (dict, list)) for item in value)):
         inner = "\n" + " " * (indent * (level + 1))
-        parts.append("[" + inner + ("," + inner).join(_COMPACT.encode(item) for item in value)
+        parts.append("[" + inner + ("," + inner).join(map(_encode, value))
                      + "\n" + " " * (indent * level) + "]")
     else:
         parts.append(_leaf(value))
@@ -73,14 +103,14 @@ def _leaf(value):
             raise ValueError("NaN or infinity")
         return float.__repr__(value)
     if kind is str:
-        return _COMPACT.encode(value)
+        return json.encoder.encode_basestring_ascii(value)
     if value is None:
         return "null"
     if kind is bool:
         return "true" if value else "false"
     if kind is int:
         return int.__repr__(value)
-    return _COMPACT.encode(value)
+    return _encode(value)
 
 
 def to_json(data, indent=2):

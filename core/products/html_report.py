@@ -60,6 +60,8 @@ def load_templates(path=TEMPLATE_PATH):
 
 
 def _fmt(value, digits=3):
+    if type(value) is float:  # the common case, directly (``value - value`` is 0 for a finite value only)
+        return f"{value:.{digits}f}" if value - value == 0.0 else "–"
     if value is None:
         return "–"
     try:
@@ -119,19 +121,7 @@ def render(report, templates=None):
         warnings_html = blocks["warnings"].substitute(items=items)
     else:
         warnings_html = blocks["no_warnings"].substitute()
-    gcp_rows = []
-    for g in gcps:
-        dx, dy = (g.get("residual_px") or [float("nan")] * 2)[:2]
-        inlier = g.get("inlier", True)
-        ground = g.get("residual_ground_m") or [None, None]
-        standardised = g.get("standardised_residual") or [None, None]
-        gcp_rows.append(blocks["gcp_row"].substitute(
-            css="" if inlier else "blunder", id=_esc(g["id"]), col=_fmt(g["col"], 1), row=_fmt(g["row"], 1),
-            x=_fmt(g["x"]), y=_fmt(g["y"]), z=_fmt(g.get("z")), dx=_fmt(dx, 2), dy=_fmt(dy, 2),
-            length=_fmt(math.hypot(dx, dy), 2), ground=f"{_fmt(ground[0])}, {_fmt(ground[1])}",
-            redundancy=_fmt(g.get("redundancy"), 2), standardised=f"{_fmt(standardised[0], 2)}, {_fmt(standardised[1], 2)}",
-            test=f"{_fmt(g.get('test_value'), 2)} / {_fmt(g.get('critical_value'), 2)}",
-            used=_esc(g.get("decision") or ("inlier" if inlier else "blunder"))))
+    gcp_rows = _gcp_rows(gcps, blocks["gcp_row"])
     camera_rows = _camera_rows(report.get("camera") or {}, report.get("priors"), blocks)
     residual_plot, scale = residual_svg(report, blocks)
     opk_enu = report.get("opk_enu_deg") or {}
@@ -157,6 +147,40 @@ def render(report, templates=None):
         interior=_interior_html(report.get("interior"), blocks),
         software=_esc(_software_text(report.get("software"))),
     )
+
+
+def _formatted(values, digits=3):
+    """:func:`_fmt` of a column of values."""
+    spec = f"{{:.{digits}f}}".format
+    return [spec(v) if type(v) is float and v - v == 0.0 else _fmt(v, digits) for v in values]
+
+
+def _gcp_rows(gcps, row):
+    """The GCP table's rows (the template ``row`` filled per GCP), each column formatted at once."""
+    if not gcps:
+        return []
+    nan_pair, none_pair = [float("nan")] * 2, [None, None]
+    residual = [(g.get("residual_px") or nan_pair)[:2] for g in gcps]
+    dx, dy = [r[0] for r in residual], [r[1] for r in residual]
+    inlier = [g.get("inlier", True) for g in gcps]
+    ground = [g.get("residual_ground_m") or none_pair for g in gcps]
+    standardised = [g.get("standardised_residual") or none_pair for g in gcps]
+    columns = dict(
+        css=["" if ok else "blunder" for ok in inlier], id=[_esc(g["id"]) for g in gcps],
+        col=_formatted([g["col"] for g in gcps], 1), row=_formatted([g["row"] for g in gcps], 1),
+        x=_formatted([g["x"] for g in gcps]), y=_formatted([g["y"] for g in gcps]),
+        z=_formatted([g.get("z") for g in gcps]), dx=_formatted(dx, 2), dy=_formatted(dy, 2),
+        length=_formatted([math.hypot(a, b) for a, b in zip(dx, dy)], 2),
+        ground=[f"{a}, {b}" for a, b in zip(_formatted([v[0] for v in ground]), _formatted([v[1] for v in ground]))],
+        redundancy=_formatted([g.get("redundancy") for g in gcps], 2),
+        standardised=[f"{a}, {b}" for a, b in zip(_formatted([v[0] for v in standardised], 2),
+                                                   _formatted([v[1] for v in standardised], 2))],
+        test=[f"{a} / {b}" for a, b in zip(_formatted([g.get("test_value") for g in gcps], 2),
+                                          _formatted([g.get("critical_value") for g in gcps], 2))],
+        used=[_esc(g.get("decision") or ("inlier" if ok else "blunder")) for g, ok in zip(gcps, inlier)],
+    )
+    names = list(columns)
+    return [row.substitute(**dict(zip(names, values))) for values in zip(*columns.values())]
 
 
 def _camera_rows(camera, priors, blocks):
