@@ -131,6 +131,13 @@ def _prepare(gcps, camera, crs, dem, robust, threshold_px, initial_position, ima
     """Read, check and carry the control into the local frame: a :class:`_Photo`, or the refusal raised."""
     control = control_in_local_frame(gcps, camera, crs, image, dem, height, check_points, robust, fiducials,
                                      height_unit)
+    return _photo_of(control, dem, robust, threshold_px, initial_position, pixel_sigma_px, gcp_sigma_xy, gcp_sigma_z,
+                     calibrate, prior_arguments)
+
+
+def _photo_of(control, dem, robust, threshold_px, initial_position, pixel_sigma_px, gcp_sigma_xy, gcp_sigma_z,
+              calibrate, prior_arguments):
+    """The :class:`_Photo` of control in its local frame: the priors, the position hint, the weights."""
     prior = resolve_priors(**(prior_arguments or {}), crs=control.crs)
     hint = None
     if initial_position is not None:
@@ -264,6 +271,15 @@ def control_in_local_frame(gcps, camera, crs=None, image=None, dem=None, height=
                            fiducials=None, height_unit=None):
     """A photo's control read, checked and carried into its local frame (as :func:`orient` takes it): a
     :class:`PhotoControl`."""
+    control = _checked_control(gcps, camera, crs, image, dem, height, check_points, robust, fiducials)
+    control.frame = LocalFrame.at_centroid(control.crs, control.gcps.map_xyz, height_unit=height_unit)
+    control.local_xyz = control.frame.map_to_local(control.gcps.map_xyz)
+    return control
+
+
+def _checked_control(gcps, camera, crs=None, image=None, dem=None, height=None, check_points=None, robust=True,
+                     fiducials=None):
+    """A photo's control read and checked, its heights filled: a :class:`PhotoControl` without its frame."""
     gcps, camera, photo_name, crs, warnings = _read_inputs(gcps, camera, crs, image, fiducials)
     interior = None
     if fiducials is not None:
@@ -278,9 +294,33 @@ def control_in_local_frame(gcps, camera, crs=None, image=None, dem=None, height=
     warnings += _check_shared_pixels(gcps, robust)
     gcps, height_notes = _fill_heights(gcps, crs, dem, height)
     _check_one_point(gcps, crs)
-    frame = LocalFrame.at_centroid(crs, gcps.map_xyz, height_unit=height_unit)
-    return PhotoControl(gcps, checks, camera, photo_name, crs, frame, frame.map_to_local(gcps.map_xyz), warnings,
-                        height_notes, interior)
+    return PhotoControl(gcps, checks, camera, photo_name, crs, None, None, warnings, height_notes, interior)
+
+
+def _place_controls(controls, height_unit):
+    """Each control's frame and its GCPs in it (as :func:`control_in_local_frame`), the controls of one CRS
+    together (:meth:`~.geodesy.frames.LocalFrame.many_at_centroids`); {index: the refusal} of those that cannot
+    be placed (each then placed on its own, so that a failure costs its photo only)."""
+    groups, refusals = {}, {}
+    for k, control in enumerate(controls):
+        groups.setdefault(id(control.crs), []).append(k)
+    for members in groups.values():
+        try:
+            frames, local = LocalFrame.many_at_centroids(controls[members[0]].crs,
+                                                         [controls[k].gcps.map_xyz for k in members], height_unit)
+        except ResectionError:
+            frames = local = None
+        for j, k in enumerate(members):
+            control = controls[k]
+            if frames is not None:
+                control.frame, control.local_xyz = frames[j], local[j]
+                continue
+            try:
+                control.frame = LocalFrame.at_centroid(control.crs, control.gcps.map_xyz, height_unit=height_unit)
+                control.local_xyz = control.frame.map_to_local(control.gcps.map_xyz)
+            except ResectionError as refusal:
+                refusals[k] = refusal
+    return refusals
 
 
 def orient_many(jobs, options):
@@ -295,15 +335,25 @@ def orient_many(jobs, options):
     answers = [None] * len(jobs)
     photos = {}
     wanted_checks = check_ids(options.get("check_points"))
+    controls = {}
     for k, (gcps, camera, image) in enumerate(jobs):
         try:
             ids = set(gcps.ids) if wanted_checks else ()
-            photos[k] = _prepare(gcps, camera, options.get("crs"), options.get("dem"), options.get("robust", True),
-                                 options.get("threshold_px"), None, image, options.get("height"),
-                                 options.get("pixel_sigma_px", 1.0), options.get("gcp_sigma_xy"),
-                                 options.get("gcp_sigma_z"), [i for i in wanted_checks if i in ids],
-                                 options.get("height_unit"), options.get("calibrate"), options.get("fiducials"),
-                                 _prior_arguments(options, image))
+            controls[k] = _checked_control(gcps, camera, options.get("crs"), image, options.get("dem"),
+                                           options.get("height"), [i for i in wanted_checks if i in ids],
+                                           options.get("robust", True), options.get("fiducials"))
+        except ResectionError as refusal:
+            answers[k] = refusal
+    placed = list(controls)
+    for j, refusal in _place_controls([controls[k] for k in placed], options.get("height_unit")).items():
+        answers[placed[j]] = refusal
+        del controls[placed[j]]
+    for k, control in controls.items():
+        try:
+            photos[k] = _photo_of(control, options.get("dem"), options.get("robust", True), options.get("threshold_px"),
+                                  None, options.get("pixel_sigma_px", 1.0), options.get("gcp_sigma_xy"),
+                                  options.get("gcp_sigma_z"), options.get("calibrate"),
+                                  _prior_arguments(options, jobs[k][2]))
         except ResectionError as refusal:
             answers[k] = refusal
     batched = [k for k, p in photos.items() if p.default]

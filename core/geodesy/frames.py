@@ -246,7 +246,10 @@ class LocalFrame:
     (3,) for a single point) and work on all points at once.
     """
 
-    def __init__(self, crs, origin_map_xyz, height_unit=None):
+    def __init__(self, crs, origin_map_xyz, height_unit=None, _origin_terms=None):
+        # _origin_terms: the origin's (geographic, geocentric) coordinates when :meth:`many_at_centroids` made
+        # them for many frames at once.
+        self._origin_terms = _origin_terms
         self.crs = as_crs(crs)
         self.origin_map_xyz = np.asarray(origin_map_xyz, dtype=float).reshape(3)
         self.warnings = []
@@ -346,8 +349,12 @@ class LocalFrame:
         return True
 
     def _at_origin(self):
-        self.origin_geographic = self.map_to_geographic(self.origin_map_xyz)
-        self._geographic_to_local = self._topocentric_at(self.origin_geographic)
+        geocentric = None
+        if self._origin_terms is not None:
+            self.origin_geographic, geocentric = self._origin_terms
+        else:
+            self.origin_geographic = self.map_to_geographic(self.origin_map_xyz)
+        self._geographic_to_local = self._topocentric_at(self.origin_geographic, geocentric)
 
     def _check_height_unit(self, given_unit, crs_unit, where):
         """Refuse a ``height_unit`` that contradicts the unit the CRS itself gives the heights."""
@@ -362,16 +369,36 @@ class LocalFrame:
     @classmethod
     def at_centroid(cls, crs, map_xyz, height_unit=None):
         """The frame at the centroid of the points ``map_xyz`` (n, 3), in the CRS's map coordinates."""
-        map_xyz = np.asarray(map_xyz, dtype=float).reshape(-1, 3)
         crs = as_crs(crs)
-        if crs is not None and horizontal_crs(crs).is_geographic:
-            # Average longitudes about the first one, so control straddling the antimeridian stays together.
-            reference = map_xyz[0, 0]
-            centroid = map_xyz.mean(axis=0)
-            centroid[0] = reference + np.mean((map_xyz[:, 0] - reference + 180.0) % 360.0 - 180.0)
+        return cls(crs, _centroid(crs, map_xyz), height_unit=height_unit)
+
+    @classmethod
+    def many_at_centroids(cls, crs, map_xyz_list, height_unit=None):
+        """:meth:`at_centroid` of many point sets (k arrays (n, 3)) in one CRS, and each set in its frame
+        (:meth:`map_to_local`): ``(frames, local_xyz_list)``, with two PROJ calls for all the origins and two
+        for all the points (the same values as frame by frame). An InputError as the first frame that fails
+        raises it."""
+        crs = as_crs(crs)
+        map_xyz_list = [np.asarray(xyz, dtype=float).reshape(-1, 3) for xyz in map_xyz_list]
+        centroids = [_centroid(crs, xyz) for xyz in map_xyz_list]
+        first = cls(crs, centroids[0], height_unit=height_unit)
+        if crs is None or len(centroids) == 1:
+            frames = [first] + [cls(crs, c, height_unit=height_unit) for c in centroids[1:]]
+            return frames, [frame.map_to_local(xyz) for frame, xyz in zip(frames, map_xyz_list)]
+        cart = first._geographic_to_local._geocentric
+        origins = np.array(centroids)
+        if not np.all(np.isfinite(origins)):  # each frame says so for its own
+            frames = [first] + [cls(crs, c, height_unit=height_unit) for c in centroids[1:]]
         else:
-            centroid = map_xyz.mean(axis=0)
-        return cls(crs, centroid, height_unit=height_unit)
+            geographic = cls._apply(first._map_to_geographic, origins)
+            geocentric = cls._apply(cart, geographic)
+            frames = [first] + [cls(crs, c, height_unit=height_unit, _origin_terms=(geographic[k], geocentric[k]))
+                                for k, c in enumerate(centroids) if k]
+        ends = np.cumsum([len(xyz) for xyz in map_xyz_list])
+        points = cls._apply(cart, first.map_to_geographic(np.vstack(map_xyz_list)))
+        local = [frame._geographic_to_local.from_geocentric(points[end - len(xyz):end])
+                 for frame, xyz, end in zip(frames, map_xyz_list, ends)]
+        return frames, local
 
     @property
     def is_local(self):
@@ -385,14 +412,14 @@ class LocalFrame:
             return "local Cartesian"
         return "grid" if self.is_projected else "local ENU"
 
-    def _topocentric_at(self, lon_lat_h):
+    def _topocentric_at(self, lon_lat_h, geocentric=None):
         """The east-north-up frame at a point (longitude, latitude in degrees, ellipsoidal height): PROJ's
         geocentric coordinates (``+proj=cart``, one transformer per ellipsoid) turned and moved, as
-        ``+proj=topocentric`` does (:class:`_Topocentric`)."""
+        ``+proj=topocentric`` does (:class:`_Topocentric`); ``geocentric``: the point's, when known."""
         cart = per_crs(self._geographic_3d, "geocentric", lambda: pyproj.Transformer.from_pipeline(
             "+proj=pipeline +step +proj=unitconvert +xy_in=deg +xy_out=rad "
             f"+step +proj=cart {self._ellipsoid}"))
-        return _Topocentric(cart, *(float(v) for v in np.asarray(lon_lat_h).reshape(3)))
+        return _Topocentric(cart, *(float(v) for v in np.asarray(lon_lat_h).reshape(3)), origin=geocentric)
 
     @staticmethod
     def _apply(transformer, xyz, direction="FORWARD"):
@@ -532,9 +559,10 @@ class _Topocentric:
     turned by the rotation ``+proj=topocentric`` applies (rows: east, north, up at the origin's geodetic
     longitude and latitude). One geocentric transformer serves every origin, so a frame costs no PROJ setup."""
 
-    def __init__(self, geocentric, lon_deg, lat_deg, height):
+    def __init__(self, geocentric, lon_deg, lat_deg, height, origin=None):
         self._geocentric = geocentric
-        self._origin = np.array(geocentric.transform(lon_deg, lat_deg, height), dtype=float)
+        self._origin = np.array(geocentric.transform(lon_deg, lat_deg, height) if origin is None else origin,
+                                dtype=float)
         lon, lat = np.radians(lon_deg), np.radians(lat_deg)
         self._rotation = np.array([
             [-np.sin(lon), np.cos(lon), 0.0],
@@ -552,9 +580,24 @@ class _Topocentric:
             out = self._cart(ecef[:, 0], ecef[:, 1], ecef[:, 2], direction="INVERSE")
         return tuple(float(v[0]) for v in out.T) if scalar else tuple(out.T)
 
+    def from_geocentric(self, ecef):
+        """Geocentric points (n, 3) -> east, north, up (n, 3): ``transform`` FORWARD after its PROJ call."""
+        return (ecef - self._origin) @ self._rotation.T
+
     def _cart(self, x, y, z, direction="FORWARD"):
         """pyproj's geocentric transform of arrays (n,), as (n, 3)."""
         return np.column_stack(transform_arrays(self._geocentric, x, y, z, direction=direction))
+
+
+def _centroid(crs, map_xyz):
+    """The centroid of points (n, 3) in the CRS's map coordinates (longitudes averaged about the first one, so
+    control straddling the antimeridian stays together)."""
+    map_xyz = np.asarray(map_xyz, dtype=float).reshape(-1, 3)
+    centroid = map_xyz.mean(axis=0)
+    if crs is not None and horizontal_crs(crs).is_geographic:
+        reference = map_xyz[0, 0]
+        centroid[0] = reference + np.mean((map_xyz[:, 0] - reference + 180.0) % 360.0 - 180.0)
+    return centroid
 
 
 def _compound_example(crs):
