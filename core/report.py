@@ -234,11 +234,11 @@ class OrientationResult:
             "image": self.image,
             "software": {"name": SOFTWARE_NAME, "version": software_version()},
             "method": self.method,
-            "history": [_number(v) for v in self.history],
+            "history": _numbers(self.history),
             "warnings": list(self.warnings),
             "heights": self.heights,
             "world_to_camera": np.asarray(self.world_to_camera, dtype=float).tolist(),
-            "covariance": [[_number(v) for v in row] for row in np.asarray(self.covariance, dtype=float)],
+            "covariance": _numbers(self.covariance),
             "meridian_convergence_deg": None if self.meridian_convergence_deg is None
             else _number(self.meridian_convergence_deg),
             "threshold_px": None if self.threshold_px is None else _number(self.threshold_px),
