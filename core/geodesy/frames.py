@@ -668,12 +668,7 @@ def _camera_terms_of_group(frames, local_xyz):
     # East-north-up at the camera, as LocalFrame._enu_to_local: the local axes carried to the camera's frame.
     at_camera = apply(to_geographic, map_xyz)
     camera_ecef = apply(geocentric, at_camera)
-    lon, lat = np.radians(at_camera[:, 0]), np.radians(at_camera[:, 1])
-    camera_rotation = np.stack([
-        np.stack([-np.sin(lon), np.cos(lon), np.zeros_like(lon)], axis=-1),
-        np.stack([-np.sin(lat) * np.cos(lon), -np.sin(lat) * np.sin(lon), np.cos(lat)], axis=-1),
-        np.stack([np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat)], axis=-1),
-    ], axis=-2)
+    camera_rotation = enu_rotations(at_camera[:, 0], at_camera[:, 1])
     axes_local = np.tile(np.vstack([np.zeros(3), _AXIS_LENGTH * np.eye(3)]), (count, 1))
     fourfold = np.repeat(photos, 4)
     axes_ecef = apply(geocentric, apply(geocentric, to_ecef(axes_local, fourfold), "INVERSE"))
@@ -681,6 +676,17 @@ def _camera_terms_of_group(frames, local_xyz):
     axes_at_camera = axes_at_camera.reshape(count, 4, 3)
     local_to_camera = np.swapaxes((axes_at_camera[:, 1:] - axes_at_camera[:, :1]) / _AXIS_LENGTH, 1, 2)
     return map_xyz, geographic, jacobian, np.swapaxes(polar_rotations(local_to_camera), 1, 2)
+
+
+def enu_rotations(lon_deg, lat_deg):
+    """The rotations (k, 3, 3) from geocentric axes to east, north, up (rows) at longitudes and latitudes
+    (degrees, (k,) each), as :class:`_Topocentric` makes each."""
+    lon, lat = np.radians(lon_deg), np.radians(lat_deg)
+    return np.stack([
+        np.stack([-np.sin(lon), np.cos(lon), np.zeros_like(lon)], axis=-1),
+        np.stack([-np.sin(lat) * np.cos(lon), -np.sin(lat) * np.sin(lon), np.cos(lat)], axis=-1),
+        np.stack([np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat)], axis=-1),
+    ], axis=-2)
 
 
 def polar_rotations(matrices):

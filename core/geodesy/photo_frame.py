@@ -276,14 +276,9 @@ class PhotoFrames:
     def _topocentric(self, lon_lat_h):
         """Geocentric origins (k, 3) and rotations (k, 3, 3; rows east, north, up) of topocentric frames at
         geographic points, as :class:`~.frames._Topocentric` makes them."""
-        origins = LocalFrame._apply(self._geocentric, lon_lat_h)
-        lon, lat = np.radians(lon_lat_h[:, 0]), np.radians(lon_lat_h[:, 1])
-        rotations = np.stack([
-            np.stack([-np.sin(lon), np.cos(lon), np.zeros_like(lon)], axis=-1),
-            np.stack([-np.sin(lat) * np.cos(lon), -np.sin(lat) * np.sin(lon), np.cos(lat)], axis=-1),
-            np.stack([np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat)], axis=-1),
-        ], axis=-2)
-        return origins, rotations
+        from .frames import enu_rotations
+
+        return LocalFrame._apply(self._geocentric, lon_lat_h), enu_rotations(lon_lat_h[:, 0], lon_lat_h[:, 1])
 
     def _to_local(self, geographic, photos=None):
         """Geographic points (m, n, 3) of the photos ``photos`` (m,; default all) -> each one's local (m, n, 3)."""
