@@ -26,10 +26,15 @@ import csv
 import hashlib
 import io
 import json
+import math
 import os
 import queue
+import struct
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import List, Optional
+
+import numpy as np
 
 from .camera import Camera
 from .errors import AmbiguousPoseError, InputError, ResectionError
@@ -57,19 +62,78 @@ SUMMARY_HEADER = ("image", "status", "x", "y", "z", "omega", "phi", "kappa", "rm
                   "blunders", "reason", "report")
 
 
-@dataclass
-class PhotoOutcome:
-    """One photo of a batch: its report (``OrientationResult.to_dict()``) or why it failed."""
+class LeanReport(Mapping):
+    """What a lean outcome keeps of its photo's report: the values of :data:`LEAN_KEYS`, read as the report's
+    (``report["position"]["x"]``, ``report["blunders"]``, a Mapping equal to the dict of those keys), held
+    packed: seven floats and two counts in one bytes object, the blunders' ids in a tuple (the empty one
+    shared), the photo's name. A value the report gives as None (JSON's NaN) comes back as None."""
 
-    image: str
-    report: Optional[dict] = None
-    error: Optional[str] = None
-    error_type: Optional[str] = None
-    report_file: Optional[str] = None  # with a report folder: the report's file name there (``report`` is lean)
+    __slots__ = ("_numbers", "_blunders", "_image")
+    _PACKED = struct.Struct("<7d2q")
+
+    def __init__(self, report):
+        position, opk = report["position"], report["opk_deg"]
+        numbers = (position["x"], position["y"], position["z"], opk["omega"], opk["phi"], opk["kappa"], report["rmse_px"])
+        self._numbers = self._PACKED.pack(*(math.nan if v is None else v for v in numbers),
+                                          report["n_gcps"], report["n_inliers"])
+        self._blunders = tuple(report["blunders"] or ())
+        self._image = report["image"]
+
+    def _values(self):
+        *floats, n_gcps, n_inliers = self._PACKED.unpack(self._numbers)
+        return [None if v != v else v for v in floats], n_gcps, n_inliers
+
+    def __getitem__(self, key):
+        floats, n_gcps, n_inliers = self._values()
+        if key == "position":
+            return dict(zip("xyz", floats[:3]))
+        if key == "opk_deg":
+            return dict(zip(("omega", "phi", "kappa"), floats[3:6]))
+        values = {"image": self._image, "rmse_px": floats[6], "n_gcps": n_gcps, "n_inliers": n_inliers,
+                  "blunders": list(self._blunders)}
+        if key not in values:
+            raise KeyError(key)
+        return values[key]
+
+    def __iter__(self):
+        return iter(LEAN_KEYS)
+
+    def __len__(self):
+        return len(LEAN_KEYS)
+
+    def __repr__(self):
+        return f"LeanReport({dict(self)!r})"
+
+
+class PhotoOutcome:
+    """One photo of a batch: its report (``OrientationResult.to_dict()``, or a :class:`LeanReport`) or why it
+    failed; with a report folder, ``report_file`` is the report's file name there."""
+
+    __slots__ = ("image", "report", "error", "error_type", "report_file")
+
+    def __init__(self, image, report=None, error=None, error_type=None, report_file=None):
+        self.image, self.report, self.error, self.error_type, self.report_file = (
+            image, report, error, error_type, report_file)
 
     @property
     def ok(self):
         return self.report is not None
+
+    def lean(self, report_file=None):
+        """This outcome with a :class:`LeanReport` of its report (itself when it failed or is lean already)."""
+        if self.report is None or (isinstance(self.report, LeanReport) and report_file is None):
+            return self
+        return PhotoOutcome(self.image, report=LeanReport(self.report), report_file=report_file or self.report_file)
+
+    def _fields(self):
+        return tuple(getattr(self, name) for name in self.__slots__)
+
+    def __eq__(self, other):
+        return self._fields() == other._fields() if isinstance(other, PhotoOutcome) else NotImplemented
+
+    def __repr__(self):
+        return "PhotoOutcome(" + ", ".join(f"{name}={value!r}" for name, value in zip(self.__slots__, self._fields())
+                                           if value is not None) + ")"
 
 
 @dataclass
@@ -165,7 +229,8 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
                  dem=None, robust=True, threshold_px=None, height=None, pixel_sigma_px=1.0, gcp_sigma_xy=None,
                  gcp_sigma_z=None, check_points=None, height_unit=None, calibrate=None, shared_camera=False,
                  priors=None, photo_files=None, camera_position=None, position_std=None, attitude_deg=None,
-                 attitude_std_deg=None, fiducials=None, report_folder=None, opk_table=None):
+                 attitude_std_deg=None, fiducials=None, report_folder=None, opk_table=None, keep_reports=True,
+                 failures=None, finish_cancelled=False, input_files=None):
     """Orient each photo of a (multi-photo) GCP list.
 
     ``gcp_path_or_set``: a GCP file or a :class:`GcpSet`. ``camera``: one :class:`Camera` for every photo, or
@@ -173,7 +238,8 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
     all, in order of first appearance). ``executor``: anything with ``submit(fn, *args)`` returning futures
     with ``result()``, ``cancel()`` and ``add_done_callback()`` (concurrent.futures executors,
     ``dask.distributed.Client``); None runs here. ``progress(done, total, outcome)`` is called after each
-    photo; ``cancel()`` -> True stops between photos. ``crs``, ``dem``, ``robust``, ``threshold_px``,
+    photo, with its whole report (also when the result keeps lean ones); ``cancel()`` -> True stops between
+    photos. ``crs``, ``dem``, ``robust``, ``threshold_px``,
     ``height``, ``pixel_sigma_px``, ``gcp_sigma_xy``, ``gcp_sigma_z``, ``height_unit``, ``calibrate`` go to
     :func:`~resection.core.orient.orient` for every photo; ``check_points`` (GCP ids) are checks in every photo
     that has them. ``shared_camera=True`` with ``calibrate`` naming parameters (e.g. ``"f,k1"``) estimates one
@@ -183,26 +249,34 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
     from its file (EXIF GPS, drone XMP). ``camera_position``, ``position_std``, ``attitude_deg``,
     ``attitude_std_deg`` hold for every photo (a fixed time-lapse camera). ``fiducials`` (a CSV with an ``image``
     column) gives each film scan's marks, ``camera`` then being the film camera's certificate.
+    ``failures`` ({photo: reason}): photos of ``images`` known to fail before the batch (their photo file is
+    missing, say): each is a failed outcome with that reason, in its place.
 
     ``report_folder``: stream the reports into this folder as photos finish (see the module's docstring),
     resuming an interrupted run of the same inputs there; ``opk_table``: also write the omega/phi/kappa
-    table there (with its ``.prj``) at the end. Outcomes then hold lean reports.
+    table there (with its ``.prj``) at the end. Outcomes then hold lean reports (:class:`LeanReport`), as they
+    do without a folder with ``keep_reports=False``. ``finish_cancelled=True`` writes ``summary.csv`` (the
+    photos not run listed as such) and the table after a cancel too; the journal stays, so that a rerun still
+    resumes. ``input_files`` ({what: path}): further inputs (e.g. the camera file a :class:`Camera` was read
+    from) that no output may replace; the file a :class:`GcpSet` was read from (its ``source``) is one already.
 
     Returns a :class:`BatchResult` whose outcomes follow the GCP list's photo order.
     """
     if isinstance(gcp_path_or_set, GcpSet):
         gcps = gcp_path_or_set
         if crs is not None:
-            gcps = GcpSet(list(gcps.points), crs, gcps.source, gcps.format, list(gcps.warnings))
+            gcps = gcps.with_crs(crs)
     else:
         from .io import read_gcps
 
         gcps = read_gcps(gcp_path_or_set, crs=crs)
     images = list(images) if images is not None else gcps.images
+    failures = {image: reason for image, reason in (failures or {}).items() if image in set(images)}
     if check_points:
-        from .statistics import split_checks
+        from .statistics import check_ids, split_checks
 
-        split_checks(gcps, check_points)  # every id listed must be a GCP of the list
+        if set(check_ids(check_points)) - set(gcps.id_names):
+            split_checks(gcps, check_points)  # every id listed must be a GCP of the list: it names those that are not
     options = {"dem": dem, "robust": robust, "threshold_px": threshold_px, "height": height,
                "pixel_sigma_px": pixel_sigma_px, "gcp_sigma_xy": gcp_sigma_xy, "gcp_sigma_z": gcp_sigma_z,
                "check_points": check_points, "height_unit": height_unit, "calibrate": calibrate}
@@ -219,25 +293,30 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
     if fiducials is not None:  # each scan its own marks: marks naming no photo cannot serve several scans
         from .io.fiducials import read_fiducial_marks
 
-        read_fiducial_marks(fiducials).require_photo_names(images)
+        read_fiducial_marks(fiducials).require_photo_names([image for image in images if image not in failures])
     if not isinstance(camera, (Camera, dict)) and fiducials is None:  # a film camera's certificate is read per scan
         from .io import read_camera
 
         camera = read_camera(camera)  # once for the batch; a bad camera file stops it before any photo
     shared = None
     if shared_camera and calibrate:
-        shared = _shared_camera(gcps, camera, images, options)
+        shared = _shared_camera(gcps, camera, [image for image in images if image not in failures], options)
         camera = shared.camera
         options = dict(options, calibrate=None)
-    cameras = {image: _camera_for(camera, image) for image in images}
+    cameras = _PhotoCameras(camera)
     stream = None
     if report_folder is not None:
-        inputs = [("the GCP list", None if isinstance(gcp_path_or_set, GcpSet) else gcp_path_or_set),
+        source = None if isinstance(gcp_path_or_set, GcpSet) else gcp_path_or_set
+        if source is None and gcps.source and os.path.isfile(gcps.source):
+            source = gcps.source
+        inputs = [("the GCP list", source),
                   ("the camera file", camera if isinstance(camera, (str, os.PathLike)) else None),
                   ("the DEM", dem), ("the fiducial marks", fiducials if isinstance(fiducials, (str, os.PathLike)) else None)]
         inputs += [("the photo", path) for path in (photo_files or {}).values()]
+        inputs += [(what, path) for what, path in (input_files or {}).items()]
         stream = ReportStream(report_folder, images,
-                              _fingerprint(gcp_path_or_set, gcps, cameras, options, images, inputs), inputs, opk_table)
+                              _fingerprint(gcp_path_or_set, gcps, cameras, options, images, inputs, failures),
+                              inputs, opk_table)
     size = chunk_size(len(images))
     chunks = [images[start:start + size] for start in range(0, len(images), size)]
     stop = cancel or (lambda: False)
@@ -246,11 +325,14 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
     def record(outcome):
         if shared is not None and outcome.ok:
             outcome.report["camera"].update(shared.block())
+        whole = outcome
         if stream is not None:
             outcome = stream.add(outcome)
+        elif not keep_reports:
+            outcome = outcome.lean()
         finished[outcome.image] = outcome
         if progress is not None:
-            progress(len(finished), len(images), outcome)
+            progress(len(finished), len(images), whole)
 
     if stream is not None:
         for outcome in stream.done_outcomes(chunks):
@@ -261,11 +343,15 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
         # camera is a failed outcome, and the others go on.
         jobs = []
         for image in chunk:
-            subset = cameras[image] if isinstance(cameras[image], PhotoOutcome) else _subset(gcps, image)
+            if image in failures:
+                record(PhotoOutcome(image, error=failures[image], error_type="InputError"))
+                continue
+            photo_camera = cameras.of(image)
+            subset = photo_camera if isinstance(photo_camera, PhotoOutcome) else _subset(gcps, image)
             if isinstance(subset, PhotoOutcome):
                 record(subset)
             else:
-                jobs.append((image, subset, cameras[image]))
+                jobs.append((image, subset, photo_camera))
         return jobs
 
     todo = (jobs for jobs in (chunk_jobs(chunk) for chunk in chunks
@@ -284,10 +370,22 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
         if stream is not None:
             stream.journal.close()  # cancelled or failed too: a rerun resumes from what it holds
     batch.outcomes = [finished[image] for image in images if image in finished]
+    del finished
     batch.shared_camera = shared
-    if stream is not None and not batch.cancelled:
+    if stream is not None and (finish_cancelled or not batch.cancelled):
         stream.finish(batch, opk_table)
     return batch
+
+
+class _PhotoCameras:
+    """Each photo's camera (:func:`_camera_for`), looked up when asked: one camera for all holds nothing per photo."""
+
+    def __init__(self, camera):
+        self.camera = camera
+        self.by_key = {image_key(name): value for name, value in camera.items()} if isinstance(camera, dict) else None
+
+    def of(self, image):
+        return _camera_for(self.camera, image, self.by_key)
 
 
 def _shared_camera(gcps, camera, images, options):
@@ -377,11 +475,13 @@ def _subset(gcps, image):
         return PhotoOutcome(image, error=str(error), error_type=type(error).__name__)
 
 
-def _camera_for(camera, image):
-    """The camera of one photo, or a failed outcome when a per-photo mapping has none for it."""
+def _camera_for(camera, image, by_key=None):
+    """The camera of one photo, or a failed outcome when a per-photo mapping has none for it (``by_key``: the
+    mapping by :func:`image_key`, when made already)."""
     if not isinstance(camera, dict):
         return camera
-    by_key = {image_key(name): value for name, value in camera.items()}
+    if by_key is None:
+        by_key = {image_key(name): value for name, value in camera.items()}
     found = by_key.get(image_key(image))
     if found is None:
         return PhotoOutcome(image, error=f"No camera for photo {image!r}: give one camera for all photos, or one "
@@ -477,27 +577,34 @@ def _previous_reports(folder, summary):
 CONTENT_HASH_BYTES = 1 << 28
 
 
-def _fingerprint(source, gcps, cameras, options, images, inputs=()):
+def _fingerprint(source, gcps, cameras, options, images, inputs=(), failures=None):
     """What a resumed run must share with the run it resumes: the GCP list (the file's content, or the points
     of a GcpSet), the other input files (their content; size and modification time above
-    :data:`CONTENT_HASH_BYTES`, and for the photos), the cameras, the options, the photos and the software's version. A file
-    copied, touched or restored with its content unchanged resumes; one edited does not."""
+    :data:`CONTENT_HASH_BYTES`, and for the photos), the cameras (:class:`_PhotoCameras`), the options, the
+    photos (and those that failed before the batch) and the software's version. A file copied, touched or
+    restored with its content unchanged resumes; one edited does not."""
     from .report import software_version
 
     digest = hashlib.sha256()
-    if isinstance(source, GcpSet):
-        digest.update(gcps.map_xyz.tobytes() + gcps.pixel_xy.tobytes() + "\0".join(gcps.ids).encode()
-                      + "\0".join(str(p.image) for p in gcps.points).encode())
+    if isinstance(source, GcpSet):  # its columns, not a record per row
+        for part in (gcps.map_xyz, gcps.pixel_xy, gcps.id_codes.astype(np.int64), gcps.photo_codes.astype(np.int64)):
+            digest.update(np.ascontiguousarray(part).tobytes())
+        digest.update("\0".join(gcps.id_names).encode() + b"\1" + "\0".join(map(str, gcps.photo_names)).encode())
     for what, path in inputs:
         if path is not None:
             # Photos (read for their EXIF priors only, and many) by size and time: hashing them would read
             # every photo whole before the first one is oriented.
             digest.update(f"{what}\0{_file_stamp(path, content=what != 'the photo')}\0".encode())
-    cameras_text = [c.to_dict() if isinstance(c, Camera) else c.error if isinstance(c, PhotoOutcome) else str(c)
-                    for c in cameras.values()]  # a film certificate's path is read per scan
-    digest.update(json.dumps([str(gcps.crs.to_wkt()) if gcps.crs is not None else None, cameras_text,
+    texts = {}  # each distinct camera described once (one camera for all: one description, not one per photo)
+    for image in images:
+        camera = cameras.of(image)
+        if id(camera) not in texts:  # held with its text, so that its id is not another's; a film certificate's path is read per scan
+            texts[id(camera)] = camera, json.dumps(camera.to_dict() if isinstance(camera, Camera) else camera.error
+                                                   if isinstance(camera, PhotoOutcome) else str(camera), default=str)
+        digest.update(texts[id(camera)][1].encode() + b"\0")
+    digest.update(json.dumps([str(gcps.crs.to_wkt()) if gcps.crs is not None else None,
                               {k: (str(v) if v is not None else None) for k, v in sorted(options.items())},
-                              images, software_version()], default=str).encode())
+                              images, sorted((failures or {}).items()), software_version()], default=str).encode())
     return digest.hexdigest()
 
 
@@ -586,7 +693,7 @@ class ReportStream:
                 stem = self.stems[image]
                 if not all(os.path.isfile(os.path.join(self.folder, stem + ext)) for ext in (".json", ".html")):
                     continue
-            done[image] = entry
+            done[image] = self._outcome(entry)  # held lean, not as the journal's dict
         return done
 
     def _start_journal(self):
@@ -599,13 +706,14 @@ class ReportStream:
         outcomes = []
         for chunk in chunks:
             if all(image in self.done for image in chunk):
-                outcomes += [self._outcome(self.done[image]) for image in chunk]
+                outcomes += [self.done[image] for image in chunk]
         return outcomes
 
     def _outcome(self, entry):
         if entry.get("report") is None:
             return PhotoOutcome(entry["image"], error=entry["error"], error_type=entry.get("error_type"))
-        return PhotoOutcome(entry["image"], report=entry["report"], report_file=self.stems[entry["image"]] + ".json")
+        return PhotoOutcome(entry["image"], report=LeanReport(entry["report"]),
+                            report_file=self.stems[entry["image"]] + ".json")
 
     def add(self, outcome):
         """Write one finished photo's reports and journal line; returns its lean outcome."""
@@ -632,12 +740,12 @@ class ReportStream:
     def finish(self, batch, opk_table=None):
         """summary.csv (and the OPK table) from the lean outcomes; the earlier run's reports not rewritten
         removed."""
-        rows = [summary_row(outcome) for outcome in batch.outcomes]
-        rows += [{"image": image, "status": "not run (cancelled)"} for image in batch.not_run]
+        rows = (summary_row(outcome) for outcome in batch.outcomes)  # one row at a time: the text alone is held
         text = io.StringIO()
         writer = csv.DictWriter(text, SUMMARY_HEADER, lineterminator="\n")
         writer.writeheader()
         writer.writerows(rows)
+        writer.writerows({"image": image, "status": "not run (cancelled)"} for image in batch.not_run)
         write_text_atomic(os.path.join(self.folder, "summary.csv"), text.getvalue(), overwrite=True)
         written = {os.path.join(self.folder, self.stems[o.image] + ext) for o in batch.succeeded for ext in (".json", ".html")}
         remove_quietly(*(path for path in self._previous if path not in written))
@@ -645,6 +753,10 @@ class ReportStream:
             from pyproj import CRS
 
             write_opk_table(opk_table, batch, CRS.from_wkt(self.crs_wkt) if self.crs_wkt else None)
+
+
+# Photos formatted at once into the omega/phi/kappa table.
+OPK_BLOCK_PHOTOS = 4096
 
 
 def write_opk_table(path, batch, crs=None):
@@ -660,9 +772,13 @@ def write_opk_table(path, batch, crs=None):
         reports = [o.report for o in batch.succeeded]
         crs = (reports[0].get("crs") or {}) if reports else {}
         crs = CRS.from_wkt(crs["wkt"]) if crs.get("wkt") else None
-    orientations = [Orientation.from_opk([x, y, z], [omega, phi, kappa], crs, image=image)
-                    for image, x, y, z, omega, phi, kappa in batch.opk_rows()]
-    texts = {path: format_orthority_csv(orientations)}
+    rows = batch.opk_rows()
+    parts = []
+    for start in range(0, max(len(rows), 1), OPK_BLOCK_PHOTOS):  # a block of orientations at a time: the text is held
+        text = format_orthority_csv([Orientation.from_opk([x, y, z], [omega, phi, kappa], crs, image=image)
+                                     for image, x, y, z, omega, phi, kappa in rows[start:start + OPK_BLOCK_PHOTOS]])
+        parts.append(text if start == 0 else text.split("\n", 1)[1])  # the header once
+    texts = {path: "".join(parts)}
     if crs is not None:
         texts[os.path.splitext(path)[0] + ".prj"] = prj_text(crs)
     write_all_or_nothing(texts)  # the table and its .prj together, or neither

@@ -2,11 +2,18 @@
 
 Pixel coordinates are GDAL's (column, row; origin at the top-left corner of the top-left pixel). Map
 coordinates are in ``GcpSet.crs``; a missing height is NaN.
+
+A :class:`GcpSet` holds its rows as columns (numpy arrays, the ids and photo names as indices into lists of
+the distinct ones), so that a list of millions of rows costs a few tens of bytes a row; the
+:class:`GroundControlPoint` records are made only when asked for (``points``, iteration), which callers do
+on one photo's subset (``for_image``), not on the whole list.
 """
 
+import os
 import re
-from dataclasses import dataclass, field, replace
-from typing import List, Optional
+from array import array
+from dataclasses import dataclass
+from typing import Optional
 
 import numpy as np
 
@@ -14,6 +21,7 @@ from .errors import InputError, TooFewPointsError
 
 # A quoted name in a message: 'IMG_1.JPG' or "it's.jpg" (as repr writes them).
 _QUOTED = re.compile(r"'(?:[^'\\]|\\.)*'|\"(?:[^\"\\]|\\.)*\"")
+_NAN = float("nan")
 
 
 @dataclass(frozen=True)
@@ -46,68 +54,236 @@ class GroundControlPoint:
         return " ".join(parts)
 
 
-@dataclass
+class GcpRows:
+    """GCP rows gathered as a reader parses them, without an object per row: the numbers in typed arrays, the
+    ids and photo names as indices into the distinct ones (each name held once). :meth:`to_set` makes the
+    :class:`GcpSet`."""
+
+    def __init__(self):
+        self._numbers = array("d")  # x, y, z, col, row per row
+        self._lines = array("q")  # -1: no line
+        self._photos = array("i")
+        self._ids = array("i")
+        self._photo_codes, self._id_codes = {}, {}
+        self._sigmas = None  # sigma_xy, sigma_z, sigma_px per row, once a row gives one
+        self._checks = None  # 0/1 per row, once a row is a check point
+
+    def __len__(self):
+        return len(self._lines)
+
+    def add(self, gcp_id, x, y, z, col, row, image="", line=None, sigma_xy=_NAN, sigma_z=_NAN, sigma_px=_NAN,
+            check=False):
+        """One row (the values as :class:`GroundControlPoint` takes them)."""
+        n = len(self._lines)
+        self._numbers.extend((x, y, z, col, row))
+        self._lines.append(-1 if line is None else line)
+        code = self._photo_codes.get(image)
+        if code is None:
+            code = self._photo_codes[image] = len(self._photo_codes)
+        self._photos.append(code)
+        code = self._id_codes.get(gcp_id)
+        if code is None:
+            code = self._id_codes[gcp_id] = len(self._id_codes)
+        self._ids.append(code)
+        if self._sigmas is None and not (sigma_xy != sigma_xy and sigma_z != sigma_z and sigma_px != sigma_px):
+            self._sigmas = array("d", (_NAN,)) * (3 * n)
+        if self._sigmas is not None:
+            self._sigmas.extend((sigma_xy, sigma_z, sigma_px))
+        if self._checks is None and check:
+            self._checks = array("b", (0,)) * n
+        if self._checks is not None:
+            self._checks.append(bool(check))
+
+    def photo_names(self):
+        """The photos of the rows so far, in order of first appearance."""
+        return list(self._photo_codes)
+
+    def to_set(self, crs=None, source="", format="", warnings=None):
+        """The :class:`GcpSet` of these rows (the arrays are taken over, not copied)."""
+        numbers = np.frombuffer(self._numbers, dtype=float).reshape(-1, 5) if len(self) else np.zeros((0, 5))
+        columns = {
+            "map_xyz": numbers[:, :3], "pixel_xy": numbers[:, 3:], "line": np.frombuffer(self._lines, dtype=np.int64),
+            "photo": np.frombuffer(self._photos, dtype=np.int32), "id": np.frombuffer(self._ids, dtype=np.int32),
+            "sigma": None if self._sigmas is None else np.frombuffer(self._sigmas, dtype=float).reshape(-1, 3),
+            "check": None if self._checks is None else np.frombuffer(self._checks, dtype=np.int8).astype(bool),
+        }
+        if len(self) == 0:
+            columns.update(line=np.zeros(0, np.int64), photo=np.zeros(0, np.int32), id=np.zeros(0, np.int32))
+        return GcpSet.from_columns(columns, list(self._photo_codes), list(self._id_codes), crs=crs, source=source,
+                                   format=format, warnings=warnings)
+
+
 class GcpSet:
     """GCPs read from one source, with their CRS (a ``pyproj.CRS`` or None) and the reader's warnings.
 
-    The photos are indexed once (on first use, again only when ``points`` is replaced or changes length;
-    replace the list rather than assign to its items): ``images`` and ``for_image`` then cost the photo's
-    GCPs, not a pass over the whole list, so splitting a list of millions of rows into its photos stays
-    linear.
+    ``GcpSet(points, crs, source, format, warnings)`` takes a list of :class:`GroundControlPoint`; the readers
+    build one from columns (:class:`GcpRows`). The rows are held as columns; ``points`` (and iteration) makes
+    the records on first ask and keeps them, so ask it of one photo's subset (``for_image``), not of a list of
+    millions. The photos are grouped once (on first use): ``images`` and ``for_image`` then cost the photo's
+    GCPs, not a pass over the whole list. Replace ``points`` (assign a new list) rather than change its items.
     """
 
-    points: List[GroundControlPoint]
-    crs: object = None
-    source: str = ""
-    format: str = ""
-    warnings: List[str] = field(default_factory=list)
-    _cache: dict = field(default=None, init=False, repr=False, compare=False)
+    def __init__(self, points=(), crs=None, source="", format="", warnings=None):
+        self.crs = crs
+        self.source = source
+        self.format = format
+        self.warnings = [] if warnings is None else warnings
+        self._set_points(points)
+
+    @classmethod
+    def from_columns(cls, columns, photo_names, id_names, crs=None, source="", format="", warnings=None):
+        """A set from its columns: ``map_xyz`` (n, 3), ``pixel_xy`` (n, 2), ``line`` (n,) (-1: none), ``photo`` and
+        ``id`` (n,) indices into ``photo_names`` and ``id_names``, ``sigma`` (n, 3) or None (all NaN), ``check``
+        (n,) or None (none is a check point)."""
+        gcps = cls.__new__(cls)
+        gcps.crs, gcps.source, gcps.format = crs, source, format
+        gcps.warnings = [] if warnings is None else warnings
+        gcps._columns, gcps._photo_names, gcps._id_names = columns, photo_names, id_names
+        gcps._clear()
+        return gcps
+
+    def _set_points(self, points):
+        rows = GcpRows()
+        for p in points:
+            rows.add(p.id, p.x, p.y, p.z, p.col, p.row, p.image, p.line, p.sigma_xy, p.sigma_z, p.sigma_px, p.check)
+        made = rows.to_set()
+        self._columns, self._photo_names, self._id_names = made._columns, made._photo_names, made._id_names
+        self._clear()
+
+    def _clear(self):
+        self._points = None
+        self._groups = None
+        self._warning_cache = None
+
+    def __getstate__(self):  # what a worker is sent: the columns, not the records or the index made from them
+        state = dict(self.__dict__)
+        state.update(_points=None, _groups=None, _warning_cache=None)
+        return state
 
     def __len__(self):
-        return len(self.points)
+        return len(self._columns["line"])
 
     def __iter__(self):
         return iter(self.points)
 
-    def _cached(self, key, build):
-        """``build()``, computed once for the current ``points`` (and ``warnings``): the same list objects
-        (held here, so that no other list can take their place) of the same lengths."""
-        stamp = (self.points, len(self.points), self.warnings, len(self.warnings))
-        old = None if self._cache is None else self._cache["stamp"]
-        if old is None or old[0] is not stamp[0] or old[2] is not stamp[2] or old[1::2] != stamp[1::2]:
-            self._cache = {"stamp": stamp}
-        if key not in self._cache:
-            self._cache[key] = build()
-        return self._cache[key]
+    def __eq__(self, other):
+        if not isinstance(other, GcpSet):
+            return NotImplemented
+        return ((self.crs, self.source, self.format, self.warnings) == (other.crs, other.source, other.format, other.warnings)
+                and self.points == other.points)
 
-    def _index(self):
-        """({photo key: [row, ...]}, photo names in order of first appearance)."""
-        def build():
-            rows, names = {}, {}
-            for row, point in enumerate(self.points):
-                names.setdefault(point.image, None)
-                rows.setdefault(point.image, []).append(row)
-            by_key = {}
-            for name, found in rows.items():
-                by_key.setdefault(image_key(name), []).append(found)
-            merged = {key: found[0] if len(found) == 1 else sorted(r for part in found for r in part)
-                      for key, found in by_key.items()}
-            return merged, list(names)
+    def __repr__(self):
+        return (f"GcpSet({len(self)} GCPs in {len(self.images)} photo(s), crs={self.crs!r}, source={self.source!r}, "
+                f"format={self.format!r}, {len(self.warnings)} warning(s))")
 
-        return self._cached("index", build)
+    @property
+    def points(self):
+        """The rows as :class:`GroundControlPoint` records (made on first ask, then kept)."""
+        if self._points is None:
+            self._points = [self.point(row) for row in range(len(self))]
+        return self._points
+
+    @points.setter
+    def points(self, points):
+        self._set_points(points)
+
+    def point(self, row):
+        """Row ``row`` as a :class:`GroundControlPoint`."""
+        c = self._columns
+        (x, y, z), (col, pixel_row) = c["map_xyz"][row].tolist(), c["pixel_xy"][row].tolist()
+        line = int(c["line"][row])
+        sigma = (_NAN, _NAN, _NAN) if c["sigma"] is None else c["sigma"][row].tolist()
+        return GroundControlPoint(self._id_names[c["id"][row]], x, y, z, col, pixel_row,
+                                  self._photo_names[c["photo"][row]], None if line < 0 else line, *sigma,
+                                  check=bool(c["check"] is not None and c["check"][row]))
+
+    def line(self, row):
+        """The source line of row ``row`` (None when the source has no lines)."""
+        line = int(self._columns["line"][row])
+        return None if line < 0 else line
+
+    @property
+    def photo_codes(self):
+        """(n,) index of each row's photo into :attr:`photo_names`."""
+        return self._columns["photo"]
+
+    @property
+    def photo_names(self):
+        """The distinct photo names that :attr:`photo_codes` index."""
+        return self._photo_names
+
+    @property
+    def id_codes(self):
+        """(n,) index of each row's GCP id into :attr:`id_names`."""
+        return self._columns["id"]
+
+    @property
+    def id_names(self):
+        """The distinct GCP ids that :attr:`id_codes` index."""
+        return self._id_names
+
+    def take(self, rows):
+        """The set of rows ``rows`` (indices, in that order), with the same CRS, source, format and warnings
+        (a copy of the list); its names are only those its rows use."""
+        rows = np.asarray(rows, dtype=np.intp)
+        c = self._columns
+        photo_used, photo_codes = _used(c["photo"][rows])
+        id_used, id_codes = _used(c["id"][rows])
+        columns = {"map_xyz": c["map_xyz"][rows], "pixel_xy": c["pixel_xy"][rows], "line": c["line"][rows],
+                   "photo": photo_codes, "id": id_codes,
+                   "sigma": None if c["sigma"] is None else c["sigma"][rows],
+                   "check": None if c["check"] is None else c["check"][rows]}
+        return GcpSet.from_columns(columns, [self._photo_names[k] for k in photo_used],
+                                   [self._id_names[k] for k in id_used], self.crs, self.source, self.format,
+                                   list(self.warnings))
+
+    def _photo_groups(self):
+        """({photo key: rows (sorted)}, photo names in order of first appearance): made once."""
+        if self._groups is None:
+            photo = self._columns["photo"]
+            present, first = np.unique(photo, return_index=True)
+            names = [self._photo_names[k] for k in present[np.argsort(first, kind="stable")]]
+            key_codes, by_key = {}, np.zeros(len(self._photo_names), dtype=np.int32)
+            for code, name in enumerate(self._photo_names):
+                by_key[code] = key_codes.setdefault(image_key(name), len(key_codes))
+            row_keys = by_key[photo]
+            order = np.argsort(row_keys, kind="stable").astype(np.int32)  # rows of a key stay in file order
+            bounds = np.searchsorted(row_keys[order], np.arange(len(key_codes) + 1))
+            self._groups = ({key: (int(bounds[k]), int(bounds[k + 1])) for key, k in key_codes.items()},
+                            order, names)
+        ranges, order, names = self._groups
+        return ranges, order, names
+
+    def row_blocks(self, max_rows):
+        """Row indices (ascending arrays) in blocks of whole photos (by :func:`image_key`), about ``max_rows``
+        rows each (a photo of more rows is a block of its own): all the rows in one block when they are no
+        more, so that checks within photos run over a huge list with bounded scratch memory."""
+        if len(self) <= max_rows:
+            yield np.arange(len(self))
+            return
+        ranges, order, _ = self._photo_groups()
+        bounds = sorted(ranges.values())
+        start = 0
+        while start < len(bounds):
+            end = start
+            while end < len(bounds) and (end == start or bounds[end][1] - bounds[start][0] <= max_rows):
+                end += 1
+            yield np.sort(order[bounds[start][0]:bounds[end - 1][1]])
+            start = end
 
     def _warning_photos(self):
         """For each warning, the photos it names (by their repr, as the readers write them)."""
-        def build():
+        stamp = (self.warnings, len(self.warnings))
+        if self._warning_cache is None or self._warning_cache[0] is not stamp[0] or self._warning_cache[1] != stamp[1]:
             by_repr = {repr(name): name for name in self.images}
-            return [{by_repr[q] for q in _QUOTED.findall(w) if q in by_repr} for w in self.warnings]
-
-        return self._cached("warning_photos", build)
+            found = [{by_repr[q] for q in _QUOTED.findall(w) if q in by_repr} for w in self.warnings]
+            self._warning_cache = (stamp[0], stamp[1], found)
+        return self._warning_cache[2]
 
     @property
     def images(self):
         """Photo ids in order of first appearance."""
-        return list(self._index()[1])
+        return list(self._photo_groups()[2])
 
     def for_image(self, image):
         """The GCPs of one photo; the photo may be named with or without its folder or extension."""
@@ -119,57 +295,67 @@ class GcpSet:
                 )
             return self
         wanted = image_key(image)
-        rows = self._index()[0].get(wanted)
-        if not rows:
+        ranges, order, _ = self._photo_groups()
+        start, end = ranges.get(wanted, (0, 0))
+        if start == end:
             raise InputError(
                 f"Photo {image!r} is not in {self.source or 'the GCP list'}; it holds "
                 f"{', '.join(repr(i) for i in self.images) or 'no photos'}."
             )
-        chosen = [self.points[r] for r in rows]
+        chosen = self.take(order[start:end])
         # Keep the file's warnings that concern this photo, or no photo in particular.
-        warnings = [w for w, named in zip(self.warnings, self._warning_photos())
-                    if all(image_key(name) == wanted for name in named)]
-        return replace(self, points=chosen, warnings=warnings)
+        chosen.warnings = [w for w, named in zip(self.warnings, self._warning_photos())
+                           if all(image_key(name) == wanted for name in named)]
+        return chosen
 
     @property
     def ids(self):
-        return [p.id for p in self.points]
+        """The GCP id of each row."""
+        names = self._id_names
+        return [names[code] for code in self._columns["id"].tolist()]
 
     @property
     def map_xyz(self):
         """(n, 3) map coordinates in ``crs``; missing heights are NaN."""
-        xyz = self._cached("map_xyz", lambda: np.fromiter(
-            (v for p in self.points for v in (p.x, p.y, p.z)), dtype=float, count=3 * len(self.points)).reshape(-1, 3))
-        return xyz.copy()
+        return np.array(self._columns["map_xyz"], dtype=float)
 
     @property
     def pixel_xy(self):
         """(n, 2) pixel column, row (GDAL convention)."""
-        pixels = self._cached("pixel_xy", lambda: np.fromiter(
-            (v for p in self.points for v in (p.col, p.row)), dtype=float, count=2 * len(self.points)).reshape(-1, 2))
-        return pixels.copy()
+        return np.array(self._columns["pixel_xy"], dtype=float)
+
+    def with_crs(self, crs):
+        """A copy in ``crs`` (the same rows, read as coordinates of that CRS; the warnings a copy of the list)."""
+        return GcpSet.from_columns(self._columns, self._photo_names, self._id_names, crs, self.source, self.format,
+                                   list(self.warnings))
 
     def with_heights(self, z):
         """A copy with the heights replaced by ``z`` (n,)."""
-        points = [replace(p, z=float(h)) for p, h in zip(self.points, z)]
-        return replace(self, points=points)
+        columns = dict(self._columns)
+        columns["map_xyz"] = np.column_stack([self._columns["map_xyz"][:, :2], np.asarray(z, dtype=float)])
+        return GcpSet.from_columns(columns, self._photo_names, self._id_names, self.crs, self.source, self.format,
+                                   self.warnings)
 
     def require(self, minimum=3):
-        if len(self.points) < minimum:
+        if len(self) < minimum:
             raise TooFewPointsError(
-                f"{len(self.points)} GCP(s) in {self.source or 'the GCP list'}"
+                f"{len(self)} GCP(s) in {self.source or 'the GCP list'}"
                 f"{' for photo ' + repr(self.images[0]) if len(self.images) == 1 else ''}; "
                 f"at least {minimum} are needed (4 for a unique pose, 5 or more to detect blunders)."
             )
         return self
 
 
+def _used(codes):
+    """(the distinct codes in order of first appearance, ``codes`` renumbered 0, 1, ... in that order)."""
+    present, first, inverse = np.unique(codes, return_index=True, return_inverse=True)
+    rank = np.empty(len(present), dtype=np.int32)
+    rank[np.argsort(first, kind="stable")] = np.arange(len(present), dtype=np.int32)
+    return present[np.argsort(first, kind="stable")].tolist(), rank[inverse.reshape(-1)]
+
+
 def image_key(name):
     """Compare photo names without folder, extension or case: 'IMG_1.JPG' matches 'img_1'."""
-    import os
-
     base = os.path.basename(str(name).replace("\\", "/"))
     stem, ext = os.path.splitext(base)
     return (stem if ext.lower() in {".jpg", ".jpeg", ".tif", ".tiff", ".png", ".dng", ".jp2"} else base).lower()
-
-

@@ -17,9 +17,8 @@ import numpy as np
 import pyproj
 from pyproj.exceptions import CRSError
 
-from ...checks import SAME_PIXEL_PX, close_pairs, codes, pixels_outside, repeated_ids, repeated_rows
+from ...checks import SAME_PIXEL_PX, close_pairs, pixels_outside, repeated_rows
 from ...errors import InputError
-from ...gcp import GcpSet
 
 CRS_FORMS = "EPSG:32722, a '+proj=...' string, 'WGS84 UTM 22S' or 'WGS84'"
 
@@ -166,8 +165,9 @@ def check_size(size, where=""):
     return width, height
 
 
-def finish(points, crs, path, format_name, warnings, crs_override=None, image=None, image_size=None):
-    """The GcpSet every reader returns: CRS chosen, photo filtered, coordinates checked, doubts noted."""
+def finish(rows, crs, path, format_name, warnings, crs_override=None, image=None, image_size=None):
+    """The GcpSet every reader returns (from its :class:`~resection.core.gcp.GcpRows`): CRS chosen, photo
+    filtered, coordinates checked, doubts noted."""
     file_crs = crs
     if crs_override is not None:
         crs = to_crs(crs_override, what="CRS given with crs=")
@@ -175,10 +175,10 @@ def finish(points, crs, path, format_name, warnings, crs_override=None, image=No
             warnings.append(
                 f"{at(path)} says its CRS is {crs_name(file_crs)}; crs={crs_name(crs)} given by the caller is used."
             )
-    if not points:
+    if not len(rows):
         detail = " ".join(warnings) if warnings else "add rows after the header."
         raise fail(path, None, f"holds no usable GCPs: {detail}")
-    gcps = GcpSet(points=list(points), crs=crs, source=path, format=format_name, warnings=warnings)
+    gcps = rows.to_set(crs=crs, source=path, format=format_name, warnings=warnings)
     if image is not None:
         gcps = gcps.for_image(image)
     _check_map_coordinates(gcps)
@@ -198,7 +198,7 @@ def crs_name(crs):
 
 def _check_map_coordinates(gcps):
     crs = gcps.crs
-    if crs is None or not gcps.points:
+    if crs is None or not len(gcps):
         return
     xyz = gcps.map_xyz
     x, y = xyz[:, 0], xyz[:, 1]
@@ -206,7 +206,7 @@ def _check_map_coordinates(gcps):
         bad_lat = np.abs(y) > 90
         bad_lon = np.abs(x) > 180
         if np.any(bad_lat):
-            point = gcps.points[int(np.argmax(bad_lat))]
+            point = gcps.point(int(np.argmax(bad_lat)))
             if np.all(np.abs(x) <= 90):
                 raise InputError(
                     f"{at(gcps.source, point.line)}: latitude {point.y:g} of GCP {point.id!r} is beyond +-90 "
@@ -220,7 +220,7 @@ def _check_map_coordinates(gcps):
                 "projected (metres), give their CRS instead."
             )
         if np.any(bad_lon):
-            point = gcps.points[int(np.argmax(bad_lon))]
+            point = gcps.point(int(np.argmax(bad_lon)))
             raise InputError(
                 f"{at(gcps.source, point.line)}: longitude {point.x:g} of GCP {point.id!r} is beyond +-180 degrees: "
                 f"for {crs_name(crs)} the coordinates must be longitude, latitude in degrees; if they are "
@@ -241,44 +241,56 @@ def _warn_pixels_outside(gcps, image_size):
     photo only, so the other photos of a list can still be oriented."""
     if image_size is None:
         return
-    for point in gcps.points:
-        size = image_size_for(image_size, point.image)
-        if size is None:
-            continue
-        width, height = size
-        if pixels_outside([[point.col, point.row]], width, height)[0]:
-            gcps.warnings.append(
-                f"{at(gcps.source, point.line)}: {point.where} is at pixel ({point.col:g}, {point.row:g}), outside "
-                f"the {width:g} x {height:g} image: check the pixel columns (and that the image size is that of "
-                "the photo the pixels were measured on), or delete the row."
-            )
+    pixel = gcps.pixel_xy
+    sizes = [image_size_for(image_size, name) for name in gcps.photo_names]
+    width = np.array([np.nan if size is None else size[0] for size in sizes])[gcps.photo_codes]
+    height = np.array([np.nan if size is None else size[1] for size in sizes])[gcps.photo_codes]
+    known = np.isfinite(width)
+    outside = np.zeros(len(gcps), dtype=bool)
+    for w, h in {size for size in sizes if size is not None}:  # one test per distinct size, as pixels_outside takes it
+        these = known & (width == w) & (height == h)
+        outside[these] = pixels_outside(pixel[these], w, h)
+    for row in np.flatnonzero(outside).tolist():
+        point = gcps.point(row)
+        w, h = width[row], height[row]
+        gcps.warnings.append(
+            f"{at(gcps.source, point.line)}: {point.where} is at pixel ({point.col:g}, {point.row:g}), outside "
+            f"the {w:g} x {h:g} image: check the pixel columns (and that the image size is that of "
+            "the photo the pixels were measured on), or delete the row."
+        )
 
 
 def _drop_repeated_rows(gcps):
     """Exact copies of a row (same id, photo, map and pixel coordinates) carry nothing new: keep the first."""
-    points = gcps.points
-    xyz, pixel = gcps.map_xyz, gcps.pixel_xy
-    groups = repeated_rows([codes([p.image for p in points]), codes([p.id for p in points]), *xyz.T, *pixel.T])
-    if not groups:
+    copies = {}
+    for rows in gcps.row_blocks(CHECK_BLOCK_ROWS):
+        columns = _columns_of(gcps, rows)
+        for group in repeated_rows([columns["photo"], columns["id"], *columns["map_xyz"].T, *columns["pixel_xy"].T]):
+            copies.update((int(rows[row]), int(rows[group[0]])) for row in group[1:])
+    if not copies:
         return gcps
-    copies = {row: rows[0] for rows in groups for row in rows[1:]}
-    dropped = [(points[row], points[first].line) for row, first in sorted(copies.items())]
-    kept = [point for row, point in enumerate(points) if row not in copies]
-    for point, line in dropped:
+    for row, first in sorted(copies.items()):
+        point = gcps.point(row)
         gcps.warnings.append(
-            f"{at(gcps.source, point.line)}: the same point twice: {point.where} repeats line {line} exactly; "
-            "the copy is ignored (delete it from the file)."
+            f"{at(gcps.source, point.line)}: the same point twice: {point.where} repeats line {gcps.line(first)} "
+            "exactly; the copy is ignored (delete it from the file)."
         )
-    if dropped:
-        gcps.points = kept
-    return gcps
+    kept = np.ones(len(gcps), dtype=bool)
+    kept[list(copies)] = False
+    reduced = gcps.take(np.flatnonzero(kept))
+    reduced.warnings = gcps.warnings
+    return reduced
 
 
 def _warn_duplicate_ids(gcps):
-    images = [p.image for p in gcps.points]
-    for (image, gcp_id), rows in repeated_ids(gcps.ids, images).items():
+    found = []
+    for rows in gcps.row_blocks(CHECK_BLOCK_ROWS):
+        columns = _columns_of(gcps, rows)
+        found += [rows[group].tolist() for group in repeated_rows([columns["photo"], columns["id"]])]
+    for rows in sorted(found):
+        image, gcp_id = gcps.photo_names[gcps.photo_codes[rows[0]]], gcps.id_names[gcps.id_codes[rows[0]]]
         where = f" in photo {image!r}" if image else ""
-        listed = ", ".join(str(gcps.points[r].line) for r in rows if gcps.points[r].line is not None)
+        listed = ", ".join(str(gcps.line(r)) for r in rows if gcps.line(r) is not None)
         gcps.warnings.append(
             f"{at(gcps.source)}: GCP id {gcp_id!r} appears {len(rows)} times{where}"
             f"{' (lines ' + listed + ')' if listed else ''} with different coordinates: all are kept, so that "
@@ -288,12 +300,15 @@ def _warn_duplicate_ids(gcps):
 
 def _warn_shared_pixels(gcps):
     """Two different GCPs of one photo on (nearly) the same pixel: at least one of them is misplaced."""
-    pixel = gcps.pixel_xy
-    xyz = gcps.map_xyz
-    for i, j in close_pairs(pixel, SAME_PIXEL_PX, groups=[p.image for p in gcps.points]).tolist():
-        a, b = gcps.points[i], gcps.points[j]
-        pixel_gap = float(np.hypot(*(pixel[i] - pixel[j])))
-        ground_gap = float(np.hypot(*(xyz[i, :2] - xyz[j, :2])))
+    found = []
+    for rows in gcps.row_blocks(CHECK_BLOCK_ROWS):
+        columns = _columns_of(gcps, rows)
+        pairs = close_pairs(columns["pixel_xy"], SAME_PIXEL_PX, groups=columns["photo"])
+        found += [(int(rows[i]), int(rows[j])) for i, j in pairs.tolist()]
+    for i, j in sorted(found):
+        a, b = gcps.point(i), gcps.point(j)
+        pixel_gap = float(np.hypot(a.col - b.col, a.row - b.row))
+        ground_gap = float(np.hypot(a.x - b.x, a.y - b.y))
         if a.id == b.id and ground_gap == 0:
             continue  # the same GCP, already reported as a duplicated id
         if ground_gap == 0:
@@ -305,3 +320,14 @@ def _warn_shared_pixels(gcps):
             f"are {pixel_gap:.2f} px apart in the image but {message}: one of them is probably misplaced; check "
             "both in the photo."
         )
+
+
+# Rows checked at once (whole photos) for repeats and shared pixels: the checks' scratch arrays stay a few MB
+# whatever the length of the list.
+CHECK_BLOCK_ROWS = 1 << 16
+
+
+def _columns_of(gcps, rows):
+    """The photo and id codes, map and pixel coordinates of ``rows`` (a block of whole photos, or every row)."""
+    part = gcps if len(rows) == len(gcps) else gcps.take(rows)
+    return {"photo": part.photo_codes, "id": part.id_codes, "map_xyz": part.map_xyz, "pixel_xy": part.pixel_xy}

@@ -27,7 +27,7 @@ import io
 import re
 
 from .common import fail, parse_number
-from ...gcp import GroundControlPoint
+from ...gcp import GcpRows
 
 FORMAT = "csv"
 SPELLINGS = {
@@ -82,7 +82,7 @@ def _split(line, delimiter):
 
 
 def parse(path, text, image=None):
-    """(points, None, warnings) of a CSV GCP table."""
+    """(rows (a :class:`~resection.core.gcp.GcpRows`), None, warnings) of a CSV GCP table."""
     lines = [(n, line.strip()) for n, line in enumerate(text.split("\n"), start=1)]
     lines = [(n, line) for n, line in lines if line and not line.startswith("#")]
     if not lines:
@@ -104,7 +104,7 @@ def parse(path, text, image=None):
     if not rows:
         raise fail(path, None, f"holds a header (line {header_number}) but no GCP rows: add the GCPs below it.")
     decimal_comma = delimiter in (";", "\t", " ")
-    points = []
+    points = GcpRows()
     for number, line in rows:
         values = _split(line, delimiter)
         if len(values) != len(names):
@@ -141,12 +141,8 @@ def parse(path, text, image=None):
                 raise fail(path, number, f"{names[roles['check']]} is {values[roles['check']]!r}: write 'check' for a "
                            "check point or 'control' (or leave it empty) for a control point.")
             precision["check"] = CHECK_WORDS[word]
-        points.append(
-            GroundControlPoint(
-                id=gcp_id, x=number_of("x"), y=number_of("y"), z=z, col=number_of("col"), row=number_of("row"),
-                image=photo, line=number, **precision,
-            )
-        )
+        points.add(gcp_id, number_of("x"), number_of("y"), z, number_of("col"), number_of("row"), image=photo,
+                   line=number, **precision)
     return points, None, []
 
 

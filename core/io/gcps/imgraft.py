@@ -18,7 +18,7 @@ summed.
 import re
 
 from .common import fail, parse_number
-from ...gcp import GroundControlPoint
+from ...gcp import GcpRows
 
 FORMAT = "imgraft"
 PIXEL_TO_GDAL = -0.5  # MATLAB pixel centres are integers from 1
@@ -49,7 +49,7 @@ def _value(token, path, number, column):
 
 def parse(path, text):
     """(points, crs (None), warnings) of an ImGRAFT GCP text."""
-    points, summed, warnings = [], [], []
+    points, summed, warnings = GcpRows(), [], []
     for number, line in _rows(text):
         tokens = line.split()
         if len(tokens) != 5:
@@ -58,9 +58,8 @@ def parse(path, text):
         if any(was_sum for _, was_sum in values):
             summed.append(number)
         x, y, z, u, v = (value for value, _ in values)
-        points.append(GroundControlPoint(id=str(len(points) + 1), x=x, y=y, z=z, col=u + PIXEL_TO_GDAL,
-                                         row=v + PIXEL_TO_GDAL, image="", line=number))
-    if not points:
+        points.add(str(len(points) + 1), x, y, z, u + PIXEL_TO_GDAL, v + PIXEL_TO_GDAL, image="", line=number)
+    if not len(points):
         raise fail(path, None, "holds only comments: no GCP rows 'X Y Z U V'.")
     if summed:
         warnings.append(f"{path}: line(s) {', '.join(map(str, summed))} write values as sums (e.g. '1951+9'): read as "

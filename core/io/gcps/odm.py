@@ -20,7 +20,7 @@ position appears, so that the same ground point has the same id in every photo.
 import re
 
 from .common import fail, numbered_lines, parse_number, to_crs
-from ...gcp import GroundControlPoint
+from ...gcp import GcpRows
 
 FORMAT = "odm"
 # GDAL column/row = ODM im_x/im_y + this (ODM/OpenSfM pixel centres are integers).
@@ -41,13 +41,13 @@ def looks_like_row(line):
 
 
 def parse(path, text, crs_override=None):
-    """(points, crs or None, warnings) of an ODM gcp_list.txt."""
+    """(rows (a :class:`~resection.core.gcp.GcpRows`), crs or None, warnings) of an ODM gcp_list.txt."""
     points, crs, warnings, _ = parse_lines(path, numbered_lines(text), crs_override)
     return points, crs, warnings
 
 
 def parse_lines(path, lines, crs_override=None, image=None):
-    """(points, crs or None, warnings, photos in the file in order) of an ODM gcp_list.txt given as
+    """(rows (a :class:`~resection.core.gcp.GcpRows`), crs or None, warnings, photos in the file in order) of an ODM gcp_list.txt given as
     (number, stripped line) pairs, read as they come. With ``image`` only that photo's rows become GCPs (and
     only theirs are checked): one pass over a huge list keeps only what is asked for."""
     from ...gcp import image_key
@@ -73,7 +73,7 @@ def parse_lines(path, lines, crs_override=None, image=None):
         rows = lines
 
     wanted = None if image is None else image_key(image)
-    points = []
+    points = GcpRows()
     ids_by_position = {}
     # One string per photo name (the rows share it), and whether it is the photo asked for.
     photos, names = {}, {}
@@ -112,11 +112,7 @@ def parse_lines(path, lines, crs_override=None, image=None):
                 continue
         col = parse_number(tokens[3], path, number, "im_x")
         row = parse_number(tokens[4], path, number, "im_y")
-        points.append(
-            GroundControlPoint(
-                id=gcp_id, x=x, y=y, z=z, col=col + PIXEL_TO_GDAL, row=row + PIXEL_TO_GDAL, image=name, line=number
-            )
-        )
+        points.add(gcp_id, x, y, z, col + PIXEL_TO_GDAL, row + PIXEL_TO_GDAL, image=name, line=number)
     if not any_row:
         raise fail(path, None, f"holds a CRS line but no GCP rows: add rows '{ROW_LAYOUT}'.")
     return points, crs, warnings, list(photos)

@@ -23,7 +23,7 @@ import os
 
 from .common import at, fail, image_size_for, to_crs
 from ...errors import InputError
-from ...gcp import GroundControlPoint, image_key
+from ...gcp import GcpRows, image_key
 
 FORMAT = "opensfm"
 
@@ -41,7 +41,7 @@ def parse(path, text, image=None, image_size=None):
             "{\"id\", \"position\": {\"latitude\", \"longitude\", \"altitude\"}, \"observations\": "
             "[{\"shot_id\", \"projection\": [x, y]}]}."
         )
-    warnings, points, no_position = [], [], []
+    warnings, points, no_position = [], GcpRows(), []
     wanted = image_key(image) if image is not None else None
     sizes = {}
     for index, entry in enumerate(document["points"]):
@@ -83,7 +83,7 @@ def parse(path, text, image=None, image_size=None):
             scale = max(width, height)
             col = projection[0] * scale + width / 2.0
             row = projection[1] * scale + height / 2.0
-            points.append(GroundControlPoint(id=gcp_id, x=lon, y=lat, z=alt, col=col, row=row, image=shot, line=None))
+            points.add(gcp_id, lon, lat, alt, col, row, image=shot)
     if no_position:
         warnings.append(
             f"{at(path)}: {len(no_position)} GCP(s) without a position are skipped (they cannot control a "

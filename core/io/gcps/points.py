@@ -19,9 +19,10 @@ names the file after the raster) unless ``image=`` names it. Ids are ``gcp1``, `
 """
 
 import os
+from array import array
 
 from .common import fail, parse_number, to_crs
-from ...gcp import GroundControlPoint
+from ...gcp import GcpRows
 
 FORMAT = "qgis-points"
 _X = ("mapx",)
@@ -44,7 +45,7 @@ def image_from_path(path):
 
 
 def parse(path, text, image=None):
-    """(points, crs or None, warnings) of a QGIS .points file."""
+    """(rows (a :class:`~resection.core.gcp.GcpRows`), crs or None, warnings) of a QGIS .points file."""
     warnings = []
     lines = text.split("\n")
     index = 0
@@ -68,7 +69,8 @@ def parse(path, text, image=None):
     needed = max(columns[key] for key in ("x", "y", "col", "row")) + 1
 
     image = image or image_from_path(path)
-    points, disabled, source_y = [], [], []
+    # Per row: x, y, z, column, sourceY, its ordinal and line; the rows are made once the sign of sourceY is known.
+    values_read, numbers, disabled = array("d"), array("q"), []
     for number, line in enumerate(lines[index + 1:], start=header_number + 1):
         stripped = line.strip()
         if not stripped or stripped.startswith("#"):
@@ -89,7 +91,7 @@ def parse(path, text, image=None):
                 f"{len(values)} values but the header (line {header_number}) names {len(names)} columns: a stray "
                 "delimiter, or a decimal comma? Use '.' as the decimal separator."
             )
-        ordinal = len(points) + len(disabled) + 1
+        ordinal = len(numbers) // 2 + len(disabled) + 1
         gcp_id = f"gcp{ordinal}"
         if "enable" in columns and columns["enable"] < len(values):
             flag = values[columns["enable"]].strip().lower()
@@ -105,28 +107,33 @@ def parse(path, text, image=None):
             z = parse_number(values[columns["z"]], path, number, names[columns["z"]], allow_nan=True)
         col = parse_number(values[columns["col"]], path, number, names[columns["col"]])
         source_row = parse_number(values[columns["row"]], path, number, names[columns["row"]])
-        source_y.append((source_row, number))
-        points.append(GroundControlPoint(id=gcp_id, x=x, y=y, z=z, col=col, row=-source_row, image=image, line=number))
+        values_read.extend((x, y, z, col, source_row))
+        numbers.extend((ordinal, number))
 
     if disabled:
         warnings.append(
             f"{os.path.basename(path)}: {len(disabled)} GCP(s) disabled in the file (enable = 0) are skipped: "
             f"{', '.join(disabled)}."
         )
-    positive = [(value, number) for value, number in source_y if value > 0]
-    negative = [(value, number) for value, number in source_y if value < 0]
+    source_y, lines = values_read[4::5], numbers[1::2]
+    positive = next(((value, line) for value, line in zip(source_y, lines) if value > 0), None)
+    negative = next(((value, line) for value, line in zip(source_y, lines) if value < 0), None)
     if positive and negative:
-        value, number = positive[0]
+        value, number = positive
         raise fail(
             path, number,
-            f"sourceY is {value:g}, positive, while other rows (e.g. line {negative[0][1]}) are negative. QGIS writes "
+            f"sourceY is {value:g}, positive, while other rows (e.g. line {negative[1]}) are negative. QGIS writes "
             "sourceY = -row for a photo without georeferencing; positive values look like rows, not -rows. Make "
             "the column consistent (negate the positive values if they are rows)."
         )
+    sign = 1.0 if positive else -1.0
+    points = GcpRows()
+    for k, (ordinal, line) in enumerate(zip(numbers[::2], lines)):
+        x, y, z, col, source_row = values_read[5 * k:5 * k + 5]
+        points.add(f"gcp{ordinal}", x, y, z, col, sign * source_row, image=image, line=line)
     if positive:
-        points = [GroundControlPoint(p.id, p.x, p.y, p.z, p.col, -p.row, p.image, p.line) for p in points]
         warnings.append(
-            f"{os.path.basename(path)}: every sourceY is >= 0 (line {positive[0][1]}: {positive[0][0]:g}). QGIS writes "
+            f"{os.path.basename(path)}: every sourceY is >= 0 (line {positive[1]}: {positive[0]:g}). QGIS writes "
             "sourceY = -row for a photo without georeferencing, so these look like rows, not -rows, and are read "
             "as rows. If the photo was georeferenced when the points were taken, sourceX/sourceY are map "
             "coordinates, not pixels: take the points on the raw photo instead."
