@@ -154,28 +154,33 @@ class OrientBatchAlgorithm(ResectionAlgorithm):
         return missing_gcp_source(parameters) or missing_camera_source(parameters, photos="IMAGES_FOLDER")
 
     def process(self, parameters, context, feedback):
-        from ..core.batch import PhotoOutcome, orient_batch
+        from ..core.batch import orient_batch, write_opk_table
 
         gcps = parse_gcps(self, parameters, context)
         photo_files = self.photos_in_folder(parameters, context, gcps, feedback) if given(parameters, "IMAGES_FOLDER") else {}
         camera, camera_failures = self.cameras(parameters, context, feedback, gcps, photo_files)
-        images = [image for image in gcps.images if image not in camera_failures]
-        total = len(gcps.images)
+        images = gcps.images
+        total = len(images)
         feedback.pushInfo(tr(f"{total} photo(s) in {gcps.source or 'the GCP list'}."))
 
         warnings = BatchWarnings(feedback)
+        crs = parse_crs(self, parameters, context)
+        layers = BatchLayers(self, parameters, context, crs or gcps.crs)
+        first_camera = []  # the first oriented photo's camera, for the camera file of a shared camera
 
         def progress(done, count, outcome):
-            feedback.setProgress(100.0 * (done + len(camera_failures)) / max(total, 1))
+            feedback.setProgress(100.0 * done / max(total, 1))
             if outcome.ok:
                 log_result(feedback, outcome.report, warn=lambda warning: warnings.warn(outcome.image, warning))
+                layers.add(outcome.report)
+                if not first_camera:
+                    first_camera.append(outcome.report["camera"])
             else:
                 feedback.reportError(tr(f"{outcome.image}: {outcome.error}"), False)
 
-        crs = parse_crs(self, parameters, context)
         calibration = calibration_options(self, parameters, context, crs or gcps.crs)
         if calibration.get("fiducials") is not None:
-            calibration["fiducials"].require_photo_names(images)
+            calibration["fiducials"].require_photo_names([image for image in images if image not in camera_failures])
         if calibration.get("priors") and not photo_files:
             raise QgsProcessingException(tr("USE_PHOTO_METADATA needs the photos: give the folder of photos (IMAGES_FOLDER)."))
         shared = given(parameters, "SHARED_CAMERA") and self.parameterAsBoolean(parameters, "SHARED_CAMERA", context)
@@ -185,26 +190,36 @@ class OrientBatchAlgorithm(ResectionAlgorithm):
                 raise QgsProcessingException(tr(
                     "SHARED_CAMERA needs one camera for all the photos, but the photos' sizes or EXIF focal lengths differ."))
             camera = next(iter(camera.values()))
+        folder = self.parameterAsString(parameters, "OUTPUT_FOLDER", context) if given(parameters, "OUTPUT_FOLDER") else None
+        opk_path = self.parameterAsFileOutput(parameters, "OUTPUT_OPK", context) if given(parameters, "OUTPUT_OPK") else None
+        # The reports stream into the folder and the layers take each photo as it finishes; the result keeps a
+        # lean summary per photo.
         batch = orient_batch(gcps, camera, images=images, progress=progress, cancel=feedback.isCanceled, crs=crs,
                              shared_camera=shared, photo_files=photo_files if calibration.get("priors") else None,
+                             report_folder=folder, opk_table=opk_path if folder is not None else None,
+                             keep_reports=False, failures=camera_failures, finish_cancelled=True,
+                             input_files={f"the input {name}": path for name, path in self.input_files(parameters).items()},
                              **solver_options(self, parameters, context), **calibration)
         warnings.close(len(batch.succeeded))
-        for image, reason in camera_failures.items():
-            feedback.reportError(tr(f"{image}: {reason}"), False)
         failed = {o.image: o for o in batch.failed}
-        failed.update({image: PhotoOutcome(image, error=reason) for image, reason in camera_failures.items()})
         if batch.cancelled:
             feedback.pushWarning(tr(
                 f"Cancelled after {len(batch.outcomes)} of {len(images)} photo(s): the outputs hold those only; "
                 f"not run: {', '.join(batch.not_run)}."))
-        results = self.write_outputs(batch, failed, parameters, context, feedback)
+        results = layers.close()
+        if folder is not None:
+            results["OUTPUT_FOLDER"] = folder
+        if opk_path is not None:
+            if folder is None:
+                write_opk_table(opk_path, batch, crs=as_pyproj(crs or gcps.crs))
+            results["OUTPUT_OPK"] = opk_path
         if batch.shared_camera is not None:
             feedback.pushInfo(tr(f"One camera for {batch.shared_camera.n_photos} photos: " + ", ".join(
                 f"{name} {getattr(batch.shared_camera.camera, name):.6g} +- {std:.3g}"
                 for name, std in batch.shared_camera.std.items())))
-            results.update(write_camera_file(self, parameters, context, batch.succeeded[0].report["camera"],
+            results.update(write_camera_file(self, parameters, context, first_camera[0],
                                              f"estimated from the GCPs of {batch.shared_camera.n_photos} photos")
-                           if batch.succeeded else {})
+                           if first_camera else {})
         results.update({
             "N_PHOTOS": total,
             "N_OK": len(batch.succeeded),
@@ -213,53 +228,81 @@ class OrientBatchAlgorithm(ResectionAlgorithm):
         })
         return results
 
-    # --- outputs --------------------------------------------------------------------------------------------
 
-    def write_outputs(self, batch, failed, parameters, context, feedback):
-        from ..core.batch import write_opk_table, write_report_folder
+def as_pyproj(crs):
+    """A pyproj CRS of ``crs`` (None stays None)."""
+    if crs is None:
+        return None
+    from ..core.io.gcps.common import to_crs
+
+    return to_crs(crs)
+
+
+class BatchLayers:
+    """The batch's layers (camera positions, GCPs with residuals, residual vectors, footprints), written as
+    photos finish: each oriented photo's features go to the sinks when its report comes, so that no report is
+    held for the layers' sake.
+
+    The residual vectors of all the photos share one exaggeration, so that they compare: RESIDUAL_SCALE when
+    given, else the smallest automatic scale (:func:`~resection.core.products.residual_vectors.batch_scale`)
+    of the first :data:`SCALE_PHOTOS` photos oriented (of all of them in a smaller batch), whose reports are
+    held until then; later photos are drawn at that scale, without a second pass."""
+
+    SCALE_PHOTOS = 64
+
+    def __init__(self, algorithm, parameters, context, crs):
+        self.context = context
+        self.scale = residual_scale(algorithm, parameters, context)
+        self.waiting = []
+        crs = qgis_crs(crs)
+        self.fields = {name: outputs.make_fields(fields) for name, fields in (
+            ("camera", outputs.CAMERA_FIELDS), ("gcps", outputs.GCP_FIELDS), ("residuals", outputs.RESIDUAL_FIELDS),
+            ("footprint", outputs.FOOTPRINT_FIELDS))}
+        self.sinks = {}
+        for name, style, wkb in (("OUTPUT_CAMERAS", "camera", WKB_POINT_Z), ("OUTPUT_GCPS", "gcps", WKB_POINT_Z),
+                                 ("OUTPUT_RESIDUALS", "residuals", WKB_LINESTRING),
+                                 ("OUTPUT_FOOTPRINTS", "footprint", WKB_POLYGON_Z)):
+            sink, dest = algorithm.parameterAsSink(parameters, name, context, self.fields[style], wkb, crs)
+            if sink is not None:
+                self.sinks[style] = (name, sink, dest)
+
+    def add(self, report):
+        """One oriented photo's features (held with the first photos until the exaggeration is fixed)."""
+        if self.scale is not None:
+            self._write(report)
+            return
+        self.waiting.append(report)
+        if len(self.waiting) >= self.SCALE_PHOTOS:
+            self._fix_scale()
+
+    def _fix_scale(self):
         from ..core.products.residual_vectors import batch_scale
 
-        reports = [o.report for o in batch.succeeded]
-        crs = qgis_crs(reports[0].get("crs")) if reports else qgis_crs(None)
+        self.scale = batch_scale(self.waiting)
+        waiting, self.waiting = self.waiting, []
+        for report in waiting:
+            self._write(report)
+
+    def _write(self, report):
+        if "camera" in self.sinks:
+            outputs.add_features(self.sinks["camera"][1], [outputs.camera_feature(report, self.fields["camera"])])
+        if "gcps" in self.sinks or "residuals" in self.sinks:
+            points, lines, _ = outputs.gcp_features(report, self.fields["gcps"], self.fields["residuals"], self.scale)
+            for style, features in (("gcps", points), ("residuals", lines)):
+                if style in self.sinks:
+                    outputs.add_features(self.sinks[style][1], features)
+        if "footprint" in self.sinks:
+            outputs.add_features(self.sinks["footprint"][1], [outputs.footprint_feature(report, self.fields["footprint"])])
+
+    def close(self):
+        """The photos still held written; returns {output name: destination}, each styled on load."""
+        if self.scale is None:
+            self._fix_scale()
         results = {}
-        camera_fields = outputs.make_fields(outputs.CAMERA_FIELDS)
-        sink, dest = self.parameterAsSink(parameters, "OUTPUT_CAMERAS", context, camera_fields, WKB_POINT_Z, crs)
-        if sink is not None:
-            outputs.add_features(sink, [outputs.camera_feature(r, camera_fields) for r in reports])
-            results["OUTPUT_CAMERAS"] = dest
-            styles.style_on_load(context, dest, "camera")
-
-        gcp_fields = outputs.make_fields(outputs.GCP_FIELDS)
-        residual_fields = outputs.make_fields(outputs.RESIDUAL_FIELDS)
-        footprint_fields = outputs.make_fields(outputs.FOOTPRINT_FIELDS)
-        # One exaggeration for all the photos, so that their vectors compare.
-        scale = residual_scale(self, parameters, context) or batch_scale(reports)
-        points, lines, footprints = [], [], []
-        for report in reports:
-            photo_points, photo_lines, _ = outputs.gcp_features(report, gcp_fields, residual_fields, scale)
-            points += photo_points
-            lines += photo_lines
-            footprints.append(outputs.footprint_feature(report, footprint_fields))
-        for name, fields, wkb, features, style in (
-            ("OUTPUT_GCPS", gcp_fields, WKB_POINT_Z, points, "gcps"),
-            ("OUTPUT_RESIDUALS", residual_fields, WKB_LINESTRING, lines, "residuals"),
-            ("OUTPUT_FOOTPRINTS", footprint_fields, WKB_POLYGON_Z, footprints, "footprint"),
-        ):
-            sink, dest = self.parameterAsSink(parameters, name, context, fields, wkb, crs)
-            if sink is not None:
-                outputs.add_features(sink, features)
-                results[name] = dest
-                styles.style_on_load(context, dest, style, exaggeration=scale if style == "residuals" else None)
-
-        if given(parameters, "OUTPUT_FOLDER"):
-            folder = self.parameterAsString(parameters, "OUTPUT_FOLDER", context)
-            write_report_folder(folder, batch.outcomes + [o for image, o in failed.items()
-                                                          if image not in {x.image for x in batch.outcomes}],
-                                not_run=[image for image in batch.not_run if image not in failed],
-                                inputs={f"the input {name}": path for name, path in self.input_files(parameters).items()})
-            results["OUTPUT_FOLDER"] = folder
-        if given(parameters, "OUTPUT_OPK"):
-            path = self.parameterAsFileOutput(parameters, "OUTPUT_OPK", context)
-            write_opk_table(path, batch)
-            results["OUTPUT_OPK"] = path
+        sinks, self.sinks = self.sinks, {}
+        for style, (name, sink, dest) in sinks.items():
+            sink.flushBuffer()
+            results[name] = dest
+            styles.style_on_load(self.context, dest, style, exaggeration=self.scale if style == "residuals" else None)
+        sinks.clear()  # the last references: each file is finished as its sink goes
         return results

@@ -186,3 +186,84 @@ def test_an_executor_is_handed_a_few_chunks_at_a_time():
     assert chunks_in_flight(pool) == 4
     assert 1 <= pool.most <= 4  # 40 chunks of one photo, never more than four of them submitted
     assert [o.image for o in batch.outcomes] == gcps.images and len(batch.succeeded) == 40
+
+
+def test_lean_outcomes_keep_the_report_s_summary_and_progress_sees_the_whole_report():
+    """keep_reports=False: each outcome holds a LeanReport equal to the report's LEAN_KEYS, while progress
+    is handed the whole report (the GCPs' residuals, the footprint) as each photo finishes."""
+    from resection.core.batch import LEAN_KEYS, LeanReport
+
+    camera = Camera(4000, 3000, 2904.0)
+    images = ["IMG_5349.JPG", "IMG_5350.JPG", "IMG_5352.JPG", "IMG_5358.JPG"]
+    seen = {}
+    batch = orient_batch(SAMPLE_GCPS, camera, images=images, keep_reports=False,
+                         progress=lambda done, total, outcome: seen.setdefault(outcome.image, outcome.report))
+    full = orient_batch(SAMPLE_GCPS, camera, images=images)
+    assert [o.image for o in batch.outcomes] == images and not batch.outcomes[0].ok  # IMG_5349: 2 GCPs
+    assert seen["IMG_5349.JPG"] is None
+    for lean, whole in zip(batch.outcomes[1:], full.outcomes[1:]):
+        assert isinstance(lean.report, LeanReport)
+        assert lean.report == {key: whole.report[key] for key in LEAN_KEYS}
+        assert seen[lean.image].keys() == whole.report.keys() and seen[lean.image]["gcps"] == whole.report["gcps"]
+    assert batch.outcomes[3].report["blunders"] == full.outcomes[3].report["blunders"] == ["HV14"]
+    assert batch.opk_rows() == full.opk_rows()
+
+
+def test_a_lean_outcome_is_held_in_a_few_hundred_bytes():
+    """The bound per photo: a lean outcome (its PhotoOutcome, LeanReport and packed numbers) under 400 bytes,
+    whatever the size of the report it sums up (tens of kilobytes with the GCPs' rows)."""
+    import tracemalloc
+
+    from resection.core.batch import PhotoOutcome
+
+    report = orient_batch(SAMPLE_GCPS, Camera(4000, 3000, 2904.0), images=["IMG_5358.JPG"]).outcomes[0].report
+    names = [f"photo_{k:05d}.jpg" for k in range(2000)]
+    tracemalloc.start()
+    try:
+        before = tracemalloc.get_traced_memory()[0]
+        outcomes = [PhotoOutcome(name, report=report).lean() for name in names]
+        held = tracemalloc.get_traced_memory()[0] - before
+    finally:
+        tracemalloc.stop()
+    assert len(outcomes) == 2000 and outcomes[-1].report["n_gcps"] == report["n_gcps"]
+    assert held / len(outcomes) < 400
+
+
+def test_photos_that_failed_before_the_batch_are_listed_in_their_place(tmp_path):
+    import csv
+
+    camera = Camera(4000, 3000, 2904.0)
+    images = ["IMG_5350.JPG", "IMG_5351.JPG", "IMG_5352.JPG"]
+    batch = orient_batch(SAMPLE_GCPS, camera, images=images, failures={"IMG_5351.JPG": "its photo file is missing"},
+                         report_folder=tmp_path / "reports")
+    assert [(o.image, o.ok, o.error) for o in batch.outcomes] == [
+        ("IMG_5350.JPG", True, None), ("IMG_5351.JPG", False, "its photo file is missing"), ("IMG_5352.JPG", True, None)]
+    with open(tmp_path / "reports" / "summary.csv", newline="") as stream:
+        rows = list(csv.DictReader(stream))
+    assert [(row["image"], row["status"], row["reason"]) for row in rows] == [
+        ("IMG_5350.JPG", "ok", ""), ("IMG_5351.JPG", "failed", "its photo file is missing"), ("IMG_5352.JPG", "ok", "")]
+
+
+def test_a_cancelled_batch_can_write_its_summary_and_a_rerun_still_resumes(tmp_path):
+    """finish_cancelled=True: the summary lists the photos not run; a rerun finishes them only, and ends with
+    the outputs of a run never cancelled."""
+    from resection.core.batch import JOURNAL
+
+    camera = Camera(4000, 3000, 2904.0)
+    folder, whole = tmp_path / "reports", tmp_path / "whole"
+    done = []
+    batch = orient_batch(SAMPLE_GCPS, camera, report_folder=folder, opk_table=tmp_path / "opk.csv",
+                         finish_cancelled=True, progress=lambda count, *_: done.append(count),
+                         cancel=lambda: len(done) >= 4)
+    assert batch.cancelled and len(batch.outcomes) == 4
+    summary = (folder / "summary.csv").read_text(encoding="utf-8").splitlines()
+    assert [row.split(",")[1] for row in summary[1:]].count("not run (cancelled)") == 6
+    assert (tmp_path / "opk.csv").exists()
+    again = []
+    orient_batch(SAMPLE_GCPS, camera, report_folder=folder, opk_table=tmp_path / "opk.csv", finish_cancelled=True,
+                 progress=lambda count, *_: again.append(count))
+    assert len(again) == 6
+    orient_batch(SAMPLE_GCPS, camera, report_folder=whole, opk_table=tmp_path / "whole.csv")
+    read = lambda f: {p.name: p.read_bytes() for p in sorted(f.iterdir()) if p.name != JOURNAL}  # noqa: E731
+    assert read(folder) == read(whole)
+    assert (tmp_path / "opk.csv").read_bytes() == (tmp_path / "whole.csv").read_bytes()

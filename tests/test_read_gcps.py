@@ -630,3 +630,69 @@ def test_a_photo_keeps_only_its_own_warnings():
     assert any("'HV11'" in w and "'IMG_5352.JPG'" in w for w in gcps.warnings)
     assert any("'HV11'" in w for w in gcps.for_image("IMG_5352.JPG").warnings)
     assert not any("'HV11'" in w for w in gcps.for_image("IMG_5358.JPG").warnings)
+
+
+# --- the list held as columns -------------------------------------------------------------------------------
+
+def _interleaved_odm(tmp_path, photos=6, per_photo=5):
+    """An ODM list whose photos' rows alternate, with in photo 'p1' an exact repeat of a row, a GCP id used
+    twice and two GCPs on one pixel, and in 'p4' the same three doubts."""
+    lines = ["EPSG:32633"]
+    for i in range(per_photo):
+        for k in range(photos):
+            lines.append(f"{500000 + 100 * k + 7 * i} {4100000 + 11 * i} {10 + i} {300 + 500 * i} {200 + 400 * i} p{k}.jpg g{i}")
+    for k in (1, 4):
+        lines.append(f"{500000 + 100 * k} {4100000} 10 300 200 p{k}.jpg g0")  # the same row as g0's
+        lines.append(f"{500000 + 100 * k + 50} {4100050} 12 800 600 p{k}.jpg g1")  # id g1 again, elsewhere
+        lines.append(f"{500000 + 100 * k + 70} {4100070} 13 300.1 200.1 p{k}.jpg g9")  # on g0's pixel
+    return write(tmp_path, "gcp_list.txt", "\n".join(lines) + "\n")
+
+
+def test_the_checks_over_blocks_of_photos_find_what_one_pass_finds(tmp_path, monkeypatch):
+    """A huge list is checked a block of whole photos at a time: the same warnings, in the same order, and the
+    same rows as when the whole list is one block."""
+    from resection.core.io.gcps import common
+
+    path = _interleaved_odm(tmp_path)
+    whole = read_gcps(path)
+    monkeypatch.setattr(common, "CHECK_BLOCK_ROWS", 7)  # blocks of one or two photos
+    blocks = read_gcps(path)
+    assert blocks.warnings == whole.warnings
+    assert sum("the same point twice" in w for w in whole.warnings) == 2
+    assert sum("appears 2 times" in w for w in whole.warnings) == 2
+    assert sum("px apart in the image" in w for w in whole.warnings) == 4  # g1 again and g9, in each
+    assert blocks.points == whole.points and len(whole) == 6 * 5 + 2 * 2  # each repeat dropped
+    assert [p.line for p in whole.for_image("p1.jpg")] == [3, 9, 15, 21, 27, 33, 34]
+
+
+def test_a_photo_s_subset_carries_only_its_own_names(tmp_path):
+    """A photo's GCPs sent to a worker hold that photo's rows and names, not the whole list's."""
+    import pickle
+
+    gcps = read_gcps(_interleaved_odm(tmp_path))
+    subset = gcps.for_image("p3")
+    assert subset.photo_names == ["p3.jpg"] and subset.id_names == ["g0", "g1", "g2", "g3", "g4"]
+    back = pickle.loads(pickle.dumps(subset))
+    assert back.points == subset.points and back.images == ["p3.jpg"] and back.warnings == subset.warnings
+
+
+def test_a_list_of_many_photos_is_held_in_a_few_tens_of_bytes_a_row(tmp_path):
+    """The readers build columns, not an object per row: reading 20 000 rows of 1 000 photos holds under
+    120 bytes a row (a GroundControlPoint record alone takes more than 150), the photos grouped included."""
+    import tracemalloc
+
+    lines = ["EPSG:32633"] + [f"{500000 + 0.5 * r:.3f} {4100000 + 0.25 * r:.3f} 12.5 {100 + 190 * (r % 20)}.5 "
+                              f"{100 + 140 * (r % 20)}.25 IMG_{r // 20:06d}.JPG g{r % 20}" for r in range(20000)]
+    path = write(tmp_path, "gcp_list.txt", "\n".join(lines) + "\n")
+    del lines
+    tracemalloc.start()
+    try:
+        before = tracemalloc.get_traced_memory()[0]
+        gcps = read_gcps(path)
+        assert len(gcps.images) == 1000
+        held = tracemalloc.get_traced_memory()[0] - before
+    finally:
+        tracemalloc.stop()
+    assert len(gcps) == 20000 and not gcps.warnings
+    assert held / len(gcps) < 120
+    assert gcps.for_image("IMG_000999").points[19].id == "g19"

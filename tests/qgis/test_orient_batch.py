@@ -154,6 +154,27 @@ def test_a_folder_of_photos_gives_each_photo_its_size(run_algorithm, tmp_path):
     assert "IMG_5353.JPG: photo 'IMG_5353.JPG' is not in the folder of photos" in results["FAILED"]
 
 
+@pytest.mark.parametrize("first", [2, 64])
+def test_the_residual_exaggeration_is_fixed_by_the_first_photos_oriented(run_algorithm, tmp_path, monkeypatch, first):
+    """The layers take each photo as it finishes, so the residual vectors' one exaggeration is decided without
+    a second pass: the smallest automatic scale of the first BatchLayers.SCALE_PHOTOS photos oriented (all of
+    them here when it is 64), and every photo's vectors drawn at it."""
+    from resection.algorithms.orient_batch import BatchLayers
+    from resection.core.products.residual_vectors import batch_scale
+
+    monkeypatch.setattr(BatchLayers, "SCALE_PHOTOS", first)
+    gpkg = tmp_path / "batch.gpkg"
+    run_algorithm("resection:orientbatch", {
+        "GCPS": str(SAMPLE_GCPS), "CAMERA": str(SAMPLE_CAMERA), "OUTPUT_FOLDER": str(tmp_path / "reports"),
+        "OUTPUT_RESIDUALS": f"ogr:dbname='{gpkg}' table=\"residuals\" (geom)"})
+    reports = [json.loads((tmp_path / "reports" / f"{p.rsplit('.', 1)[0]}.json").read_text()) for p in ORIENTED]
+    assert batch_scale(reports[:2]) > batch_scale(reports)  # so the two cases differ
+    lines, _, _ = read_layer(gpkg, "residuals")
+    assert {line["image"] for line in lines} == set(ORIENTED)
+    expected = batch_scale(reports[:first])
+    assert all(line["scale"] == pytest.approx(expected, rel=1e-12) for line in lines)
+
+
 # --- the core function with executors -------------------------------------------------------------------
 
 def reference_positions():
