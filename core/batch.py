@@ -9,12 +9,15 @@ chunks (and while waiting for them; a small batch has chunks of one photo); once
 and the result holds the photos finished so far only.
 
 With ``report_folder`` the outputs stream: each photo's ``<photo>.json`` and ``<photo>.html`` are written as
-its chunk finishes, and its outcome keeps a lean summary (:data:`LEAN_KEYS`) with the report's file name
-instead of the whole report; ``summary.csv`` and the omega/phi/kappa table are written at the end from those
-summaries. Memory then holds the GCP list as read, one lean summary per photo and the chunks in flight:
-each chunk's GCP subsets are built when the chunk is handed out, one chunk at a time here, at most
-:func:`chunks_in_flight` on an executor (two per worker and two more), so that no photo's control is held
-before or after its chunk. The folder's journal (:data:`JOURNAL`, one line per photo finished, appended
+its chunk finishes, and its outcome keeps a lean summary (:class:`LeanReport` over :data:`LEAN_KEYS`) with the report's file
+name instead of the whole report; ``summary.csv`` and the omega/phi/kappa table are written at the end from
+those summaries. Memory then holds, per photo, the GCP list as read (columns: a few tens of bytes a GCP row,
+see :class:`~resection.core.gcp.GcpSet`), its name and report name, and one lean outcome (a few hundred
+bytes); and, whatever the number of photos, the chunks in flight: each chunk's GCP subsets are built when
+the chunk is handed out, one chunk at a time here, at most :func:`chunks_in_flight` on an executor (two per
+worker and two more), so that no photo's control is held before or after its chunk. ``progress`` sees each
+photo's whole report as it finishes (the Processing algorithm draws its layers from it), and the report is
+let go after. The folder's journal (:data:`JOURNAL`, one line per photo finished, appended
 after its reports are in place) makes a rerun into the same folder with the same inputs (the input files
 matched by their content, see :func:`_fingerprint`) resume: the chunks whose
 photos the journal lists (with their reports on disk) are not run again, the others are, and the outputs
@@ -756,7 +759,7 @@ class ReportStream:
 
 
 # Photos formatted at once into the omega/phi/kappa table.
-OPK_BLOCK_PHOTOS = 4096
+OPK_BLOCK_PHOTOS = 256
 
 
 def write_opk_table(path, batch, crs=None):

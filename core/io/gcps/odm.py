@@ -76,7 +76,7 @@ def parse_lines(path, lines, crs_override=None, image=None):
     points = GcpRows()
     ids_by_position = {}
     # One string per photo name (the rows share it), and whether it is the photo asked for.
-    photos, names = {}, {}
+    photos = {}
     any_row = False
     for number, line in rows:
         any_row = True
@@ -104,7 +104,7 @@ def parse_lines(path, lines, crs_override=None, image=None):
         y = parse_number(tokens[1], path, number, "geo_y")
         z = parse_number(tokens[2], path, number, "geo_z", allow_nan=True)
         if named:
-            gcp_id = names.setdefault(tokens[6], tokens[6])  # one string per id, shared by its rows
+            gcp_id = tokens[6]  # GcpRows keeps one string per distinct id
         else:  # numbered by the first row of each map position in the whole file, whichever photo
             key = (x, y, "nan" if z != z else z)
             gcp_id = ids_by_position.setdefault(key, f"gcp{len(ids_by_position) + 1}")
