@@ -33,6 +33,7 @@ import math
 import os
 import queue
 import struct
+import uuid
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import List, Optional
@@ -205,10 +206,12 @@ def chunk_size(photos):
     return max(1, min(CHUNK_PHOTOS, photos // MIN_CHUNKS))
 
 
-def orient_chunk(jobs, options):
+def orient_chunk(jobs, options, run=None):
     """Orient a chunk of photos together: ``jobs`` are (image, GCPs of that photo, camera); returns their
     :class:`PhotoOutcome` in order (never raises for a bad photo). A module-level function so that process
-    pools and dask workers can unpickle it."""
+    pools and dask workers can unpickle it. ``run`` (ignored) names the batch: dask keys a task by its
+    arguments, and a rerun's chunk must not be taken for the same chunk of a run just cancelled, whose
+    cancellation the scheduler may still be carrying out."""
     from .orient import orient_many
 
     try:
@@ -435,12 +438,13 @@ def _run_on_executor(executor, todo, options, record, stop, batch):
     done = queue.Queue()
     futures = {}
     window = chunks_in_flight(executor)
+    run = uuid.uuid4().hex
 
     def submit_next():
         jobs = next(todo, None)
         if jobs is None:
             return False
-        future = executor.submit(orient_chunk, jobs, options)
+        future = executor.submit(orient_chunk, jobs, options, run)
         futures[future] = [image for image, _, _ in jobs]
         future.add_done_callback(done.put)
         return True
