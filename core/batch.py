@@ -376,7 +376,7 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
         if stream is not None:
             stream.journal.close()  # cancelled or failed too: a rerun resumes from what it holds
     batch.outcomes = [finished[image] for image in images if image in finished]
-    del finished
+    finished.clear()  # the outcomes are the result's now: the index of them is let go
     batch.shared_camera = shared
     if stream is not None and (finish_cancelled or not batch.cancelled):
         stream.finish(batch, opk_table)

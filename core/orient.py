@@ -157,7 +157,7 @@ def _conclude(photo, result, terms=None, cast_footprint=True):
     (the last step that adds to the warnings for a photo without priors)."""
     control = photo.control
     gcps, camera, crs, frame, local_xyz = control.gcps, control.camera, control.crs, control.frame, control.local_xyz
-    warnings, robust, dem, prior, solve = control.warnings, photo.robust, photo.dem, photo.prior, dict(photo.solve)
+    warnings, robust, prior, solve = control.warnings, photo.robust, photo.prior, dict(photo.solve)
     if isinstance(result, ImplausiblePoseError):
         _refuse_if_axes_swapped(gcps, camera, crs, solve, result)
     if isinstance(result, Exception):
@@ -419,7 +419,7 @@ def _footprints_many(orientations, photos):
             if k not in found:
                 _attach_footprint(orientation, photo)
                 continue
-            ring_map, closed = rings[k], np.vstack([rings[k], rings[k][:1]])
+            closed = np.vstack([rings[k], rings[k][:1]])
             area, perimeter = _geodesic(photo.control.frame).polygon_area_perimeter(found[k][:, 0], found[k][:, 1])
             orientation.footprint = {
                 "surface": f"the mean control height ({orientation.mean_control_height:.3f})",

@@ -647,7 +647,6 @@ def cast_many_on_constant(frames, heights, rays):
     points (k, n, 3: map x, y, ellipsoidal height) and ``ok`` (k,): False for the photos
     :func:`_cast_few_on_constant` gives None for (their points NaN)."""
     heights = np.asarray(heights, dtype=float)
-    count = len(heights)
     with np.errstate(divide="ignore", invalid="ignore"):
         distance = (heights - frames.camera_height)[:, None] / rays[..., 2]  # on a flat Earth: the start
     ok = np.all(np.isfinite(distance) & (distance > 0), axis=1)
