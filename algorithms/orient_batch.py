@@ -168,8 +168,7 @@ class OrientBatchAlgorithm(ResectionAlgorithm):
         layers = BatchLayers(self, parameters, context, crs or gcps.crs)
         first_camera = []  # the first oriented photo's camera, for the camera file of a shared camera
 
-        def progress(done, count, outcome):
-            feedback.setProgress(100.0 * done / max(total, 1))
+        def draw(outcome):
             if outcome.ok:
                 log_result(feedback, outcome.report, warn=lambda warning: warnings.warn(outcome.image, warning))
                 layers.add(outcome.report)
@@ -177,6 +176,16 @@ class OrientBatchAlgorithm(ResectionAlgorithm):
                     first_camera.append(outcome.report["camera"])
             else:
                 feedback.reportError(tr(f"{outcome.image}: {outcome.error}"), False)
+
+        taken = []  # photos done by an earlier run into the folder, drawn from their reports there
+
+        def resumed(outcome):
+            taken.append(outcome.image)
+            draw(outcome)
+
+        def progress(done, count, outcome):
+            feedback.setProgress(100.0 * done / max(total, 1))
+            draw(outcome)
 
         calibration = calibration_options(self, parameters, context, crs or gcps.crs)
         if calibration.get("fiducials") is not None:
@@ -197,10 +206,16 @@ class OrientBatchAlgorithm(ResectionAlgorithm):
         batch = orient_batch(gcps, camera, images=images, progress=progress, cancel=feedback.isCanceled, crs=crs,
                              shared_camera=shared, photo_files=photo_files if calibration.get("priors") else None,
                              report_folder=folder, opk_table=opk_path if folder is not None else None,
-                             keep_reports=False, failures=camera_failures, finish_cancelled=True,
+                             keep_reports=False, failures=camera_failures, finish_cancelled=True, resumed=resumed,
                              input_files={f"the input {name}": path for name, path in self.input_files(parameters).items()},
                              **solver_options(self, parameters, context), **calibration)
         warnings.close(len(batch.succeeded))
+        if taken:
+            from ..core.batch import JOURNAL
+
+            feedback.pushInfo(tr(
+                f"{len(taken)} photo(s) were done by an earlier run of the same inputs into {folder}: taken from "
+                f"its reports, not oriented again (remove {JOURNAL} there to orient every photo again)."))
         failed = {o.image: o for o in batch.failed}
         if batch.cancelled:
             feedback.pushWarning(tr(

@@ -236,7 +236,7 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
                  gcp_sigma_z=None, check_points=None, height_unit=None, calibrate=None, shared_camera=False,
                  priors=None, photo_files=None, camera_position=None, position_std=None, attitude_deg=None,
                  attitude_std_deg=None, fiducials=None, report_folder=None, opk_table=None, keep_reports=True,
-                 failures=None, finish_cancelled=False, input_files=None):
+                 failures=None, finish_cancelled=False, input_files=None, resumed=None):
     """Orient each photo of a (multi-photo) GCP list.
 
     ``gcp_path_or_set``: a GCP file or a :class:`GcpSet`. ``camera``: one :class:`Camera` for every photo, or
@@ -244,7 +244,9 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
     all, in order of first appearance). ``executor``: anything with ``submit(fn, *args)`` returning futures
     with ``result()``, ``cancel()`` and ``add_done_callback()`` (concurrent.futures executors,
     ``dask.distributed.Client``); None runs here. ``progress(done, total, outcome)`` is called after each
-    photo, with its whole report (also when the result keeps lean ones); ``cancel()`` -> True stops between
+    photo, with its whole report (also when the result keeps lean ones); ``resumed(outcome)`` is called for
+    each photo taken as done from ``report_folder`` (below), before the others run, with its whole report read
+    back from its JSON file (the Processing algorithm draws its layers from both); ``cancel()`` -> True stops between
     photos. ``crs``, ``dem``, ``robust``, ``threshold_px``,
     ``height``, ``pixel_sigma_px``, ``gcp_sigma_xy``, ``gcp_sigma_z``, ``height_unit``, ``calibrate`` go to
     :func:`~resection.core.orient.orient` for every photo; ``check_points`` (GCP ids) are checks in every photo
@@ -277,7 +279,8 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
 
         gcps = read_gcps(gcp_path_or_set, crs=crs)
     images = list(images) if images is not None else gcps.images
-    failures = {image: reason for image, reason in (failures or {}).items() if image in set(images)}
+    wanted = set(images)
+    failures = {image: reason for image, reason in (failures or {}).items() if image in wanted}
     if check_points:
         from .statistics import check_ids, split_checks
 
@@ -343,6 +346,8 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
     if stream is not None:
         for outcome in stream.done_outcomes(chunks):
             finished[outcome.image] = outcome
+            if resumed is not None:
+                resumed(stream.read_back(outcome))
     def chunk_jobs(chunk):
         # Each photo gets only its own GCPs (less to send to a remote worker), built as its chunk is handed
         # out, so that the subsets of chunks not yet run are not held; a photo without GCPs or without a
@@ -715,6 +720,20 @@ class ReportStream:
             if all(image in self.done for image in chunk):
                 outcomes += [self.done[image] for image in chunk]
         return outcomes
+
+    def read_back(self, outcome):
+        """A lean outcome of a photo done before, with its whole report read back from its JSON file."""
+        if not outcome.ok:
+            return outcome
+        path = os.path.join(self.folder, outcome.report_file)
+        try:
+            with open(path, encoding="utf-8") as stream:
+                report = json.load(stream)
+        except (OSError, ValueError) as error:
+            raise InputError(f"The report {path} of a photo done before cannot be read back ({error}): it was "
+                             f"changed or damaged since; remove the folder's journal {self.journal_path} to orient "
+                             f"every photo again.") from error
+        return PhotoOutcome(outcome.image, report=report, report_file=outcome.report_file)
 
     def _outcome(self, entry):
         if entry.get("report") is None:

@@ -24,9 +24,11 @@ _QUOTED = re.compile(r"'(?:[^'\\]|\\.)*'|\"(?:[^\"\\]|\\.)*\"")
 _NAN = float("nan")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class GroundControlPoint:
-    """One observation of a control point in one photo."""
+    """One observation of a control point in one photo. Two records are equal when every field is, a missing
+    height or sigma (NaN) equal to a missing one (Python 3.13's dataclasses compare field by field, where
+    NaN != NaN)."""
 
     id: str
     x: float
@@ -42,6 +44,17 @@ class GroundControlPoint:
     sigma_z: float = float("nan")  # vertical ground sigma, metres (the height unit)
     sigma_px: float = float("nan")  # pixel sigma per axis, pixels
     check: bool = False
+
+    def _key(self):
+        return tuple(None if value != value else value for value in (  # NaN is the only value unequal to itself
+            self.id, self.x, self.y, self.z, self.col, self.row, self.image, self.line, self.sigma_xy, self.sigma_z,
+            self.sigma_px, self.check))
+
+    def __eq__(self, other):
+        return self._key() == other._key() if other.__class__ is self.__class__ else NotImplemented
+
+    def __hash__(self):
+        return hash(self._key())
 
     @property
     def where(self):
@@ -93,10 +106,6 @@ class GcpRows:
             self._checks = array("b", (0,)) * n
         if self._checks is not None:
             self._checks.append(bool(check))
-
-    def photo_names(self):
-        """The photos of the rows so far, in order of first appearance."""
-        return list(self._photo_codes)
 
     def to_set(self, crs=None, source="", format="", warnings=None):
         """The :class:`GcpSet` of these rows (the arrays are taken over, not copied)."""
@@ -178,9 +187,10 @@ class GcpSet:
 
     @property
     def points(self):
-        """The rows as :class:`GroundControlPoint` records (made on first ask, then kept)."""
+        """The rows as :class:`GroundControlPoint` records (made on first ask, then kept), as a tuple: the set
+        is its columns, so a change is made by setting ``points`` whole (or a new set), never in place."""
         if self._points is None:
-            self._points = [self.point(row) for row in range(len(self))]
+            self._points = tuple(self.point(row) for row in range(len(self)))
         return self._points
 
     @points.setter

@@ -377,8 +377,13 @@ def orient_many(jobs, options):
     posed = [k for k, result in solved.items() if not isinstance(result, Exception)]
     try:
         terms = dict(zip(posed, _map_terms_many([photos[k].control.frame for k in posed], [solved[k] for k in posed])))
-    except ResectionError:  # one photo's geodesy fails: each photo's on its own, so that it costs that photo only
-        terms = {}
+    except ResectionError:  # one photo's geodesy fails: each photo's by the same arrays alone, so that it costs
+        terms = {}  # that photo only and the others' figures do not depend on which photos share the chunk
+        for k in posed:
+            try:
+                terms[k] = _map_terms_many([photos[k].control.frame], [solved[k]])[0]
+            except ResectionError:
+                pass  # _conclude makes this photo's terms on its own, and says what fails
     together = []
     for k, result in solved.items():
         photo = photos[k]
@@ -396,6 +401,14 @@ def orient_many(jobs, options):
     return answers
 
 
+def _footprint_ring_alone(orientation):
+    """:func:`_footprint_rings_many` of one photo (None where it fails: the photo is then cast on its own)."""
+    try:
+        return _footprint_rings_many([orientation])[0]
+    except InputError:
+        return None
+
+
 def _footprints_many(orientations, photos):
     """The footprints of many photos on their mean control heights (:func:`_footprint`'s), their border rays
     cast for all the photos of a CRS at once (:func:`~.products.ground.cast_many_on_constant`), the rings'
@@ -407,8 +420,8 @@ def _footprints_many(orientations, photos):
     for members in groups.values():
         try:
             rings = _footprint_rings_many([o for o, _ in members])
-        except InputError:
-            rings = [None] * len(members)
+        except InputError:  # each photo by the same arrays alone: one photo's failure costs that photo only
+            rings = [_footprint_ring_alone(o) for o, _ in members]
         cast = [k for k, ring in enumerate(rings) if ring is not None]
         lon_lat = []
         if cast:

@@ -1,5 +1,6 @@
 """Many photos in one call: each photo succeeds or fails on its own."""
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -259,10 +260,17 @@ def test_a_cancelled_batch_can_write_its_summary_and_a_rerun_still_resumes(tmp_p
     summary = (folder / "summary.csv").read_text(encoding="utf-8").splitlines()
     assert [row.split(",")[1] for row in summary[1:]].count("not run (cancelled)") == 6
     assert (tmp_path / "opk.csv").exists()
-    again = []
+    again, taken = [], []
     orient_batch(SAMPLE_GCPS, camera, report_folder=folder, opk_table=tmp_path / "opk.csv", finish_cancelled=True,
-                 progress=lambda count, *_: again.append(count))
+                 progress=lambda count, *_: again.append(count), resumed=taken.append)
     assert len(again) == 6
+    # The 4 photos done before are handed to ``resumed``, each with its whole report as its file holds it.
+    assert [outcome.image for outcome in taken] == [outcome.image for outcome in batch.outcomes]
+    for before, resumed in zip(batch.outcomes, taken):
+        assert resumed.image == before.image
+        if before.ok:
+            assert resumed.report == json.loads((folder / before.report_file).read_text(encoding="utf-8"))
+            assert resumed.report["image"] == before.image
     orient_batch(SAMPLE_GCPS, camera, report_folder=whole, opk_table=tmp_path / "whole.csv")
     read = lambda f: {p.name: p.read_bytes() for p in sorted(f.iterdir()) if p.name != JOURNAL}  # noqa: E731
     assert read(folder) == read(whole)

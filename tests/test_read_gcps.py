@@ -4,12 +4,14 @@ import json
 import math
 import re
 import shutil
+from dataclasses import replace
 import numpy as np
 import pyproj
 import pytest
 
 from resection.core import Camera, orient
 from resection.core.errors import InputError
+from resection.core.gcp import GroundControlPoint
 from resection.core.io import read_gcps
 from resection.core.io.gcps.read import detect_format
 
@@ -674,6 +676,27 @@ def test_a_photo_s_subset_carries_only_its_own_names(tmp_path):
     assert subset.photo_names == ["p3.jpg"] and subset.id_names == ["g0", "g1", "g2", "g3", "g4"]
     back = pickle.loads(pickle.dumps(subset))
     assert back.points == subset.points and back.images == ["p3.jpg"] and back.warnings == subset.warnings
+
+
+def test_records_of_the_same_row_are_equal_with_their_missing_values():
+    """A missing height or sigma (NaN) equals a missing one: two records made apart from the same row are
+    equal and hash alike (each NaN its own object, as numpy's tolist makes them)."""
+    made = [GroundControlPoint("g1", 1.0, 2.0, float("nan"), 3.0, 4.0, "p.jpg", 7, float("nan"), 0.05, float("nan"))
+            for _ in range(2)]
+    assert made[0] == made[1] and hash(made[0]) == hash(made[1]) and len(set(made)) == 1
+    assert made[0] != replace(made[0], z=5.0) and made[0] != replace(made[0], sigma_xy=0.1)
+
+
+def test_a_set_s_points_cannot_be_changed_in_place_only_set_whole(tmp_path):
+    """The set is its columns: its records are a tuple (an append would silently differ from len, map_xyz and
+    for_image), and setting ``points`` whole rebuilds the columns."""
+    gcps = read_gcps(_interleaved_odm(tmp_path))
+    extra = replace(gcps.points[0], id="new", image="p9.jpg")
+    with pytest.raises(AttributeError):
+        gcps.points.append(extra)
+    gcps.points = list(gcps.points) + [extra]
+    assert len(gcps) == len(gcps.points) == len(gcps.map_xyz) and gcps.points[-1] == extra
+    assert [p.id for p in gcps.for_image("p9.jpg")] == ["new"]
 
 
 def test_a_list_of_many_photos_is_held_in_a_few_tens_of_bytes_a_row(tmp_path):

@@ -92,3 +92,26 @@ def test_stopping_early_over_many_photos_is_each_photos_own(monkeypatch):
     for (_, xyz, pixels_k, _), answer in zip(scenes, answers):
         every = resect(xyz, pixels_k, camera, robust=True)
         np.testing.assert_array_equal(answer.inliers, every.inliers)
+
+
+def test_an_a_priori_sigma_looser_than_the_noise_does_not_stop_the_sampling_on_small_blunders(monkeypatch):
+    """A pixel sigma of 10 px given for 0.5 px of noise, 8 of 20 GCPs off by 15-40 px: the support that may
+    stop the sampling is counted within the 95 % radius of the smaller of the a-priori sigma and the pose's
+    own, so these blunders do not pass for support; the answers are those of every triple tried, photo by
+    photo and in the arrays. (Counted within 3.7 a-priori sigmas, 2 of these 300 photos kept every blunder.)"""
+    rng = np.random.default_rng(1)
+    scenes = []
+    for _ in range(300):
+        camera, _, _, xyz, pixels, _ = aerial_scene(rng, n=20, noise_px=0.5)
+        blunders = np.zeros(20, bool)
+        blunders[rng.choice(20, 8, replace=False)] = True
+        pixels[blunders] += rng.uniform(15.0, 40.0, (8, 2)) * rng.choice([-1, 1], (8, 2))
+        scenes.append((camera, xyz, pixels))
+    camera = scenes[0][0]
+    early = [resect(xyz, pixels, camera, robust=True, pixel_sigma_px=10.0) for _, xyz, pixels in scenes]
+    many = resect_many([s[1] for s in scenes], [s[2] for s in scenes], camera, robust=True, pixel_sigma_px=10.0)
+    _every_triple(monkeypatch)
+    for (_, xyz, pixels), answer, in_arrays in zip(scenes, early, many):
+        every = resect(xyz, pixels, camera, robust=True, pixel_sigma_px=10.0)
+        np.testing.assert_array_equal(answer.inliers, every.inliers)
+        np.testing.assert_array_equal(in_arrays.inliers, every.inliers)

@@ -27,7 +27,7 @@ from .adjustment import BLUNDER_ALPHA, GLOBAL_CONFIDENCE, SIGMA_FLOOR_PX, invers
 from .inner_product import MAX_HALVINGS, RELATIVE_DECREASE, pair_residuals
 from .p3p import p3p
 from .refine import projection_jacobian
-from .robust import (INITIAL_CUT, MAX_SAMPLES, SCORE_QUANTILE, exhaustive, sample_blocks, sample_triples,
+from .robust import (INITIAL_CUT, MAX_SAMPLES, SCORE_QUANTILE, SUPPORT_CUT, exhaustive, sample_blocks, sample_triples,
                      stop_sampling)
 
 
@@ -451,8 +451,10 @@ def consensus_many(object_xyz, pixel_xy, rays, camera, seed=0, samples=MAX_SAMPL
     rng = np.random.default_rng(seed)
     triples = sample_triples(n, samples, rng)
     rank = min(n - 1, max(3, int(np.ceil(SCORE_QUANTILE * n)) - 1))
-    support_cut2 = (INITIAL_CUT * np.broadcast_to(np.asarray(pixel_sigma, dtype=float), (count,))) ** 2
+    support_cut2 = (SUPPORT_CUT * np.broadcast_to(np.asarray(pixel_sigma, dtype=float), (count,))) ** 2
     adaptive = stop_early and not exhaustive(n, samples)
+    quantile = min(max((rank - 2) / max(n - 3, 1), 0.05), 0.95)
+    chi2_scale = -2.0 * np.log1p(-quantile)
     best_score = np.full(count, np.inf)
     position, rotation = np.zeros((count, 3)), np.tile(np.eye(3), (count, 1, 1))
     support = np.zeros(count, int)
@@ -483,15 +485,17 @@ def consensus_many(object_xyz, pixel_xy, rays, camera, seed=0, samples=MAX_SAMPL
         photos = rows[take]
         position[photos], rotation[photos] = positions[local[take], pick[take]], rotations[local[take], pick[take]]
         best_score[photos] = block_score[take]
-        support[photos] = np.sum(lengths2[local[take], pick[take]] <= support_cut2[photos, None], axis=1)
+        # The support's cut: never looser than the a-priori one nor than the pose's own (robust.consensus).
+        cut2 = np.minimum(support_cut2[photos], SUPPORT_CUT**2 * np.maximum(best_score[photos] / chi2_scale,
+                                                                             SIGMA_FLOOR_PX**2))
+        support[photos] = np.sum(lengths2[local[take], pick[take]] <= cut2[:, None], axis=1)
         valid[rows] |= keep.any(axis=1)
         if adaptive:
             drawn = end
             active[rows[np.isfinite(best_score[rows]) & stop_sampling(support[rows], n, drawn)]] = False
     best_score = np.where(valid, best_score, np.inf)
-    quantile = min(max((rank - 2) / max(n - 3, 1), 0.05), 0.95)
     with np.errstate(invalid="ignore"):
-        sigma = np.maximum(np.sqrt(best_score / (-2.0 * np.log1p(-quantile))), SIGMA_FLOOR_PX)
+        sigma = np.maximum(np.sqrt(best_score / chi2_scale), SIGMA_FLOOR_PX)
     threshold = INITIAL_CUT * sigma
     inliers = np.sqrt(_squared_lengths(object_xyz, pixel_xy, camera, position[:, None], rotation[:, None])[:, 0]) \
         <= threshold[:, None]

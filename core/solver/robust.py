@@ -29,6 +29,9 @@ from .refine import project_points, projection_jacobian, refine_pose
 
 CHI2_2DOF_999 = 3.717  # sqrt of the 99.9 % quantile of chi-square with 2 degrees of freedom
 INITIAL_CUT = CHI2_2DOF_999  # in robust sigmas: what the consensus leaves out of the first fit
+# in sigmas: the support that may stop the sampling (the 95 % radius of a 2-D normal, tighter than INITIAL_CUT
+# so that blunders near the noise are not counted as support)
+SUPPORT_CUT = float(np.sqrt(-2.0 * np.log(0.05)))
 SCORE_QUANTILE = 0.4  # the order statistic that scores a hypothesis: robust up to 60 % blunders
 MIN_POINTS = 5  # with fewer, a blunder cannot be told from a good point
 MAX_SAMPLES = 100  # at 50 % blunders, P(no clean triple among 100) = (7/8)^100 = 2e-6
@@ -91,16 +94,22 @@ def consensus(object_xyz, pixel_xy, rays, camera, threshold_px=None, seed=0, sam
 
     The seeded triples are tried in the blocks of :func:`sample_blocks`; after each block, when the triples are
     random draws, sampling stops once :func:`stop_sampling` holds for the support of the best pose so far:
-    its GCPs within ``threshold_px``, or without one within :data:`INITIAL_CUT` a-priori ``pixel_sigma``
-    (never a cut from the pose's own misfit, which a pose from a triple with a blunder would make loose
-    enough to count every GCP). ``stop_early=False`` tries every triple."""
+    its GCPs within ``threshold_px``, or without one within :data:`INITIAL_CUT` sigmas, sigma the smaller of
+    the a-priori ``pixel_sigma`` and the pose's own robust noise estimate (its score's sigma): never looser
+    than either, so that neither a pose from a triple with a blunder (whose own sigma is loose) nor an
+    a-priori sigma larger than the noise (which would count small blunders) makes the support look larger
+    than it is. ``stop_early=False`` tries every triple."""
     n = len(object_xyz)
     rng = np.random.default_rng(seed)
     triples = sample_triples(n, samples, rng)
     scored = np.arange(n) if n <= SCORING_POINTS else np.sort(rng.choice(n, SCORING_POINTS, replace=False))
     m = len(scored)
     rank = min(m - 1, max(3, int(np.ceil(SCORE_QUANTILE * m)) - 1))
-    support_cut2 = (threshold_px if threshold_px is not None else INITIAL_CUT * pixel_sigma) ** 2
+    support_cut2 = (threshold_px if threshold_px is not None else SUPPORT_CUT * pixel_sigma) ** 2
+    # |r|^2 / sigma^2 is chi-square with 2 degrees of freedom: its q-quantile is -2 ln(1 - q), with q the
+    # rank's quantile among the points other than the sample's three.
+    quantile = min(max((rank - 2) / max(m - 3, 1), 0.05), 0.95)
+    chi2_scale = -2.0 * np.log1p(-quantile)
     adaptive = stop_early and not exhaustive(n, samples)
     best_score, position, rotation, first_kept = np.inf, None, None, None
     # Every triple's poses in one call (a call's fixed cost is most of it), scored block by block.
@@ -124,7 +133,9 @@ def consensus(object_xyz, pixel_xy, rays, camera, threshold_px=None, seed=0, sam
         best = int(np.argmin(score))
         if score[best] < best_score:  # the first of equal scores, over the blocks as within one
             best_score, position, rotation = float(score[best]), positions[best], rotations[best]
-            support = int(np.sum(lengths2[best] <= support_cut2))
+            cut2 = support_cut2 if threshold_px is not None else min(support_cut2, SUPPORT_CUT**2 * max(
+                best_score / chi2_scale, SIGMA_FLOOR_PX**2))
+            support = int(np.sum(lengths2[best] <= cut2))
         if adaptive and np.isfinite(best_score) and stop_sampling(support, m, end):
             break
     if first_kept is None:
@@ -135,10 +146,7 @@ def consensus(object_xyz, pixel_xy, rays, camera, threshold_px=None, seed=0, sam
     if position is None:  # every pose scores inf: the first kept, as an argmin over all of them gives it
         position, rotation = first_kept
     if threshold_px is None:
-        # |r|^2 / sigma^2 is chi-square with 2 degrees of freedom: its q-quantile is -2 ln(1 - q), with q
-        # the rank's quantile among the points other than the sample's three.
-        quantile = min(max((rank - 2) / max(m - 3, 1), 0.05), 0.95)
-        sigma = max(float(np.sqrt(best_score / (-2.0 * np.log1p(-quantile)))), SIGMA_FLOOR_PX)
+        sigma = max(float(np.sqrt(best_score / chi2_scale)), SIGMA_FLOOR_PX)
         threshold = INITIAL_CUT * sigma
     else:
         threshold = threshold_px

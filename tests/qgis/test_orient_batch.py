@@ -140,6 +140,32 @@ def test_cancel_leaves_complete_outputs_for_the_finished_photos_only(run_algorit
     assert results["N_OK"] == len(oriented)
 
 
+def test_a_rerun_into_the_folder_of_a_cancelled_run_draws_every_photo_in_its_layers(run_algorithm, tmp_path):
+    """The rerun resumes the photos done before (their reports are not written again) and still draws them:
+    its layers hold the features of a run never cancelled."""
+    parameters, _ = batch_outputs(tmp_path)
+    parameters.update({"GCPS": str(SAMPLE_GCPS), "CAMERA": str(SAMPLE_CAMERA)})
+    run_algorithm("resection:orientbatch", parameters, CancelAfter(6, len(ODM_BR_PHOTOS)))
+    done_before = {p.name: p.stat().st_mtime_ns for p in (tmp_path / "reports").glob("*.json")}
+    assert len(done_before) == len([p for p in PHOTOS[:6] if p not in TOO_FEW])
+    rerun_gpkg = tmp_path / "rerun.gpkg"
+    parameters.update({name: f"ogr:dbname='{rerun_gpkg}' table=\"{table}\" (geom)" for name, table in (
+        ("OUTPUT_CAMERAS", "cameras"), ("OUTPUT_GCPS", "gcps"), ("OUTPUT_FOOTPRINTS", "footprints"))})
+    results = run_algorithm("resection:orientbatch", parameters)
+    assert {name: (tmp_path / "reports" / name).stat().st_mtime_ns for name in done_before} == done_before
+    whole_parameters, whole_gpkg = batch_outputs(tmp_path / "whole")
+    (tmp_path / "whole").mkdir()
+    whole_parameters.update({"GCPS": str(SAMPLE_GCPS), "CAMERA": str(SAMPLE_CAMERA)})
+    whole = run_algorithm("resection:orientbatch", whole_parameters)
+    assert (results["N_OK"], results["N_FAILED"]) == (whole["N_OK"], whole["N_FAILED"]) == (8, 2)
+    for table in ("cameras", "gcps", "footprints"):
+        rerun, _, _ = read_layer(rerun_gpkg, table)
+        uninterrupted, _, _ = read_layer(whole_gpkg, table)
+        assert [f["image"] for f in rerun] == [f["image"] for f in uninterrupted]
+        assert [f["geometry"].asWkt(6) for f in rerun] == [f["geometry"].asWkt(6) for f in uninterrupted]
+    assert [c["image"] for c in read_layer(rerun_gpkg, "cameras")[0]] == ORIENTED
+
+
 def test_a_folder_of_photos_gives_each_photo_its_size(run_algorithm, tmp_path):
     """IMAGES_FOLDER: the photos present are matched to the GCP list; the absent ones are listed as failed."""
     folder = tmp_path / "photos"
