@@ -14,8 +14,9 @@ neither happens. No threshold tied to the image size is involved.
 With ``threshold_px`` given, the score is MSAC's truncated squares and GCPs within that reprojection
 distance are inliers (the user's choice, tested statistics reported alongside). Samples come from a seeded
 generator: the same input gives the same flags. They are tried in blocks, as RANSAC does, until an
-all-inlier triple is certain enough (:func:`stop_sampling`: the support of the best pose so far, counted at
-a cut from the a-priori pixel sigma, leaves at most :data:`STOP_PROBABILITY` that none was drawn).
+all-inlier triple is certain enough (:func:`stop_sampling`: the support of the best pose so far, counted
+within :data:`SUPPORT_CUT` of the smaller of the a-priori pixel sigma and the pose's own robust sigma,
+leaves at most :data:`STOP_PROBABILITY` that none was drawn).
 """
 
 from itertools import combinations
