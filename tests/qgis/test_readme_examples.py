@@ -69,8 +69,35 @@ def test_the_qgis_console_example_runs_with_the_plugin(clone):
     assert (x, kappa) == (pytest.approx(658570.6156, abs=1e-3), pytest.approx(-87.5456, abs=1e-3))
 
 
+# dask's logged record of a worker whose heartbeat met the scheduler already closing, as the README's
+# `with Client()` block ends: a race in dask's own shutdown (dask/distributed#7105, #9032), after the batch
+# has finished, which the README names; any other traceback fails the test.
+LOG_RECORD_START = re.compile(r"^\d{4}-\d\d-\d\d \d\d:\d\d:\d\d,\d+ - ", re.M)
+DASK_SHUTDOWN_RACE = re.compile(r"^\S+ \S+ - distributed\.worker - ERROR - Failed to communicate with scheduler "
+                                r"during heartbeat\.")
+
+
+def without_dask_shutdown_race(stderr):
+    """``stderr`` without dask's logged heartbeat failures at shutdown (each record to the next record)."""
+    starts = [m.start() for m in LOG_RECORD_START.finditer(stderr)] + [len(stderr)]
+    records = [stderr[:starts[0]]] + [stderr[a:b] for a, b in zip(starts, starts[1:])]
+    return "".join(record for record in records if not DASK_SHUTDOWN_RACE.match(record))
+
+
+def test_dask_s_heartbeat_race_at_shutdown_is_the_only_traceback_set_aside():
+    race = ("2026-12-15 18:01:02,345 - distributed.worker - ERROR - Failed to communicate with scheduler during "
+            "heartbeat.\nTraceback (most recent call last):\n  File \"tcp.py\", line 226, in read\n"
+            "tornado.iostream.StreamClosedError: Stream is closed\n")
+    other = ("2026-12-15 18:01:02,400 - distributed.worker - ERROR - Compute Failed\nTraceback (most recent call "
+             "last):\nValueError: x\n")
+    ours = "Traceback (most recent call last):\n  File \"<string>\", line 1\nInputError: y\n"
+    assert without_dask_shutdown_race(race) == ""
+    assert without_dask_shutdown_race("warning line\n" + race + other) == "warning line\n" + other
+    assert without_dask_shutdown_race(ours + race) == ours
+
+
 def test_the_plain_python_examples_run_in_order(clone):
     for text in [text for language, text in readme_blocks() if language == "python"][1:]:
         done = run([sys.executable, "-c", text], clone)
-        assert "Traceback" not in done.stderr
+        assert "Traceback" not in without_dask_shutdown_race(done.stderr)
     assert (clone / "output" / "IMG_5352.json").is_file()
