@@ -335,11 +335,15 @@ def orient_many(jobs, options):
     answers = [None] * len(jobs)
     photos = {}
     wanted_checks = check_ids(options.get("check_points"))
+    try:  # one CRS object for every photo: their controls are then placed together, on one set of transformers
+        crs = as_crs(options.get("crs"))
+    except InputError as refusal:
+        return [refusal] * len(jobs)
     controls = {}
     for k, (gcps, camera, image) in enumerate(jobs):
         try:
             ids = set(gcps.ids) if wanted_checks else ()
-            controls[k] = _checked_control(gcps, camera, options.get("crs"), image, options.get("dem"),
+            controls[k] = _checked_control(gcps, camera, crs, image, options.get("dem"),
                                            options.get("height"), [i for i in wanted_checks if i in ids],
                                            options.get("robust", True), options.get("fiducials"))
         except ResectionError as refusal:
@@ -545,7 +549,7 @@ def _read_inputs(gcps, camera, crs, image, fiducials=None):
             crs_warnings.append(
                 f"The CRS given ({crs_label(crs)}) replaces the GCP list's own ({crs_label(as_crs(gcps.crs))})."
             )
-        gcps = GcpSet(list(gcps.points), crs, gcps.source, gcps.format, list(gcps.warnings))
+        gcps = gcps.for_image(image).with_crs(crs)  # the photo's rows only: no records of the others made
     if fiducials is not None:
         from .io.fiducials import read_film_camera
 

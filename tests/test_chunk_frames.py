@@ -66,3 +66,34 @@ def test_a_photo_whose_control_proj_cannot_take_is_refused_alone_in_its_chunk():
         expected = orient(gcps, camera, image=f"photo_{k}.jpg")
         assert np.allclose(answers[k].position, expected.position, rtol=0, atol=1e-6)
         assert answers[k].warnings == expected.warnings
+
+
+def test_a_crs_given_by_name_places_a_chunk_as_the_set_in_that_crs_does():
+    """``crs`` given as text to orient and orient_many for a GCP set without one (or with another, which it
+    replaces, saying so): the answers are those of the set read in that CRS, the photos of a chunk placed
+    together on one CRS object, and each photo's own warnings only."""
+    from dataclasses import replace
+
+    from resection.core import GcpSet, orient
+    from resection.core.orient import orient_many
+    from synthetic import map_scene
+
+    rng = np.random.default_rng(9)
+    points = []
+    for k in range(3):
+        gcps, camera, *_ = map_scene(rng, crs="EPSG:32633", origin=(500000.0 + 2000.0 * k, 4100000.0, 200.0))
+        points += [replace(p, image=f"photo_{k}.jpg") for p in gcps.points]
+    in_crs = GcpSet(points, pyproj.CRS("EPSG:32633"))
+    for given in (GcpSet(points), GcpSet(points, pyproj.CRS("EPSG:32632"))):
+        jobs = [(given, camera, image) for image in given.images]
+        answers = orient_many(jobs, {"robust": True, "crs": "EPSG:32633"})
+        assert len({id(answer.frame.crs) for answer in answers}) == 1
+        for image, answer in zip(given.images, answers):
+            expected = orient(in_crs, camera, image=image)
+            alone = orient(given, camera, image=image, crs="EPSG:32633")
+            for result in (answer, alone):
+                assert np.allclose(result.position, expected.position, rtol=0, atol=1e-6)
+                replaced = [w for w in result.warnings if "replaces the GCP list's own" in w]
+                assert [w for w in result.warnings if w not in replaced] == expected.warnings
+                assert len(replaced) == (given.crs is not None)
+    assert isinstance(orient_many(jobs, {"crs": "EPSG:99999999"})[0], InputError)

@@ -205,3 +205,19 @@ def test_horizontal_crs_and_linear_unit_helpers():
     assert frames.metres_per_unit("EPSG:32633") == 1.0 and frames.metres_per_unit(None) == 1.0
     with pytest.raises(InputError, match="geographic"):
         frames.metres_per_unit("EPSG:4326")
+
+
+def test_a_crs_named_again_is_the_same_object_and_a_bad_name_is_refused_each_time():
+    """as_crs gives the same CRS object for the same text or EPSG code (so its transformers, kept per CRS
+    object, are built once for all the calls that name it), a different one for another name of the same
+    CRS, and refuses a bad name every time it is given."""
+    from resection.core.geodesy.frames import as_crs
+
+    first = as_crs("EPSG:32633")
+    assert as_crs("EPSG:32633") is first and as_crs(32633) is as_crs(32633)
+    assert as_crs(32633) is not first and as_crs(32633) == first
+    assert as_crs(first) is first and as_crs(None) is None
+    assert as_crs({"proj": "utm", "zone": 33, "datum": "WGS84"}) == pyproj.CRS("+proj=utm +zone=33 +datum=WGS84")
+    for _ in range(2):
+        with pytest.raises(InputError, match="Unknown CRS 'EPSG:99999999'"):
+            as_crs("EPSG:99999999")

@@ -53,15 +53,30 @@ _AXIS_LENGTH = 1000.0
 
 
 def as_crs(crs):
-    """A ``pyproj.CRS`` from anything pyproj accepts (None stays None); a clear error for a bad one."""
+    """A ``pyproj.CRS`` from anything pyproj accepts (None stays None); a clear error for a bad one. The same
+    text or code gives the same CRS object (kept for the last ``_NAMED_CRSS``), so that what is kept per CRS
+    object (:func:`per_crs`: the transformers) serves every call that names it."""
     if crs is None or isinstance(crs, pyproj.CRS):
         return crs
+    key = (type(crs), crs) if isinstance(crs, (str, int)) else None
+    made = _NAMED.get(key) if key is not None else None
+    if made is not None:
+        return made
     try:
-        return pyproj.CRS.from_user_input(crs)
+        made = pyproj.CRS.from_user_input(crs)
     except pyproj.exceptions.CRSError as error:
         raise InputError(
             f"Unknown CRS {crs!r}: give an EPSG code (e.g. 'EPSG:32722'), a PROJ string or WKT ({error})."
         ) from None
+    if key is not None:
+        if len(_NAMED) >= _NAMED_CRSS:
+            _NAMED.clear()
+        _NAMED[key] = made  # pyproj's CRS objects may be shared between threads (pyproj 3.1 and later)
+    return made
+
+
+_NAMED = {}
+_NAMED_CRSS = 64
 
 
 # What PROJ takes long to build (a transformer: ~10 ms; an authority search: ~15 ms), kept per CRS object and
