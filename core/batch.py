@@ -284,7 +284,7 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
     if check_points:
         from .statistics import check_ids, split_checks
 
-        if set(check_ids(check_points)) - set(gcps.id_names):
+        if any(i not in gcps.id_names for i in set(check_ids(check_points))):
             split_checks(gcps, check_points)  # every id listed must be a GCP of the list: it names those that are not
     options = {"dem": dem, "robust": robust, "threshold_px": threshold_px, "height": height,
                "pixel_sigma_px": pixel_sigma_px, "gcp_sigma_xy": gcp_sigma_xy, "gcp_sigma_z": gcp_sigma_z,
@@ -601,7 +601,7 @@ def _fingerprint(source, gcps, cameras, options, images, inputs=(), failures=Non
     if isinstance(source, GcpSet):  # its columns, not a record per row
         for part in (gcps.map_xyz, gcps.pixel_xy, gcps.id_codes.astype(np.int64), gcps.photo_codes.astype(np.int64)):
             digest.update(np.ascontiguousarray(part).tobytes())
-        digest.update("\0".join(gcps.id_names).encode() + b"\1" + "\0".join(map(str, gcps.photo_names)).encode())
+        digest.update(gcps.id_names.joined(b"\0") + b"\1" + "\0".join(map(str, gcps.photo_names)).encode())
     for what, path in inputs:
         if path is not None:
             # Photos (read for their EXIF priors only, and many) by size and time: hashing them would read

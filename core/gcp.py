@@ -3,12 +3,16 @@
 Pixel coordinates are GDAL's (column, row; origin at the top-left corner of the top-left pixel). Map
 coordinates are in ``GcpSet.crs``; a missing height is NaN.
 
-A :class:`GcpSet` holds its rows as columns (numpy arrays, the ids and photo names as indices into lists of
-the distinct ones), so that a list of millions of rows costs a few tens of bytes a row; the
-:class:`GroundControlPoint` records are made only when asked for (``points``, iteration), which callers do
-on one photo's subset (``for_image``), not on the whole list.
+A :class:`GcpSet` holds its rows as columns (numpy arrays, the ids and photo names as indices into the
+distinct ones; the distinct ids in a :class:`NameTable`, their UTF-8 bytes in one buffer rather than a Python
+string each), so that a list of millions of rows costs a few tens of bytes a row whether its ids repeat from
+photo to photo or not; the :class:`GroundControlPoint` records and the id strings are made only when asked
+for (``points``, iteration, ``ids``), which callers do on one photo's subset (``for_image``), not on the
+whole list.
 """
 
+import itertools
+import operator
 import os
 import re
 from array import array
@@ -22,6 +26,239 @@ from .errors import InputError, TooFewPointsError
 # A quoted name in a message: 'IMG_1.JPG' or "it's.jpg" (as repr writes them).
 _QUOTED = re.compile(r"'(?:[^'\\]|\\.)*'|\"(?:[^\"\\]|\\.)*\"")
 _NAN = float("nan")
+
+
+# While a reader adds rows, the distinct ids are counted in a dict up to this many; beyond, each row's id is
+# kept as its UTF-8 bytes and the distinct ones are found at the end by sorting (a dict entry and a string
+# cost an id about 150 bytes, its bytes about its length).
+ID_DICT_LIMIT = 1 << 16
+# Names padded or gathered at once: the scratch arrays stay a few MB.
+_BLOCK = 1 << 16
+_UTF8 = ("utf-8", "surrogatepass")  # any str round-trips, even a lone surrogate
+
+
+def index_dtype(count):
+    """The smallest signed integer dtype whose values index ``count`` items."""
+    for dtype in (np.int8, np.int16, np.int32):
+        if count <= int(np.iinfo(dtype).max) + 1:
+            return np.dtype(dtype)
+    return np.dtype(np.int64)
+
+
+class NameTable:
+    """A sequence of strings (the GCP ids) held as their UTF-8 bytes: one buffer with offsets, or a numpy
+    fixed-width array when that is smaller (only when no name holds a NUL, which the fixed width would drop).
+    Items are decoded when asked for; ``take`` picks entries without decoding them. Equal to a list or tuple
+    of the same strings."""
+
+    __slots__ = ("_fixed", "_data", "_offsets")
+
+    def __init__(self, names=()):
+        encoded = [name.encode(*_UTF8) for name in names]
+        self._set(b"".join(encoded), np.fromiter(map(len, encoded), dtype=np.int64, count=len(encoded)))
+
+    @classmethod
+    def _made(cls, data=None, lengths=None, fixed=None):
+        table = cls.__new__(cls)
+        if fixed is not None:
+            table._set_fixed(fixed)
+        else:
+            table._set(data, lengths)
+        return table
+
+    def _set(self, data, lengths):
+        """Hold the names whose UTF-8 bytes are ``data`` (concatenated) of ``lengths``, the smaller way."""
+        data, lengths = bytes(data), np.asarray(lengths, dtype=np.int64)
+        count, width = len(lengths), int(lengths.max()) if len(lengths) else 0
+        offset_dtype = np.int32 if len(data) < 2 ** 31 else np.int64
+        if width and count * width <= len(data) + (count + 1) * np.dtype(offset_dtype).itemsize and b"\0" not in data:
+            self._fixed, self._data, self._offsets = _padded(data, lengths, width), None, None
+        else:
+            offsets = np.zeros(count + 1, dtype=offset_dtype)
+            np.cumsum(lengths, out=offsets[1:])
+            self._fixed, self._data, self._offsets = None, data, offsets
+
+    def _set_fixed(self, fixed):
+        """Hold the names of ``fixed`` (a numpy 'S' array of names without NUL), the smaller way."""
+        if len(fixed) * fixed.dtype.itemsize <= _unpadded_size(fixed) + (len(fixed) + 1) * 4:
+            self._fixed, self._data, self._offsets = fixed, None, None
+        else:
+            self._set(*_unpadded(fixed))
+
+    def _bytes(self):
+        """(the names' UTF-8 bytes concatenated, their lengths)."""
+        if self._fixed is not None:
+            return _unpadded(self._fixed)
+        return self._data, np.diff(self._offsets)
+
+    def __getstate__(self):
+        return self._fixed, self._data, self._offsets
+
+    def __setstate__(self, state):
+        self._fixed, self._data, self._offsets = state
+
+    def __len__(self):
+        return len(self._fixed) if self._fixed is not None else len(self._offsets) - 1
+
+    def __getitem__(self, index):
+        index = operator.index(index)
+        count = len(self)
+        if index < 0:
+            index += count
+        if not 0 <= index < count:
+            raise IndexError(f"name {index} of {count}")
+        if self._fixed is not None:
+            return self._fixed[index].decode(*_UTF8)
+        return self._data[int(self._offsets[index]):int(self._offsets[index + 1])].decode(*_UTF8)
+
+    def __iter__(self):
+        for first in range(0, len(self), _BLOCK):  # a block's bytes objects at a time, not the whole table's
+            if self._fixed is not None:
+                yield from (name.decode(*_UTF8) for name in self._fixed[first:first + _BLOCK].tolist())
+            else:
+                bounds = self._offsets[first:first + _BLOCK + 1].tolist()
+                data = self._data
+                yield from (data[a:b].decode(*_UTF8) for a, b in zip(bounds[:-1], bounds[1:]))
+
+    def tolist(self):
+        return list(self)
+
+    def joined(self, separator=b"\0"):
+        """The names' UTF-8 bytes joined by ``separator`` (``separator.join(name.encode() ...)``), made a block
+        at a time rather than from a string per name."""
+        if self._fixed is not None:
+            return separator.join(separator.join(self._fixed[first:first + _BLOCK].tolist())
+                                  for first in range(0, len(self), _BLOCK))
+        data, parts = self._data, []
+        for first in range(0, len(self), _BLOCK):
+            bounds = self._offsets[first:first + _BLOCK + 1].tolist()
+            parts.append(separator.join([data[a:b] for a, b in zip(bounds[:-1], bounds[1:])]))
+        return separator.join(parts)
+
+    def __contains__(self, name):
+        if not isinstance(name, str):
+            return False
+        encoded = name.encode(*_UTF8)
+        if self._fixed is not None:
+            return len(encoded) <= self._fixed.dtype.itemsize and b"\0" not in encoded and bool(
+                np.any(self._fixed == encoded))
+        size = len(encoded)
+        candidates = np.flatnonzero(np.diff(self._offsets) == size)
+        wanted = np.frombuffer(encoded, dtype=np.uint8)
+        for first in range(0, len(candidates), _BLOCK):
+            starts = self._offsets[candidates[first:first + _BLOCK]]
+            if size == 0:
+                return True
+            block = _gathered(self._data, starts, np.full(len(starts), size))
+            if np.any(np.all(np.frombuffer(block, dtype=np.uint8).reshape(-1, size) == wanted, axis=1)):
+                return True
+        return False
+
+    def take(self, codes):
+        """The table of entries ``codes`` (indices, in that order)."""
+        codes = np.asarray(codes, dtype=np.intp).reshape(-1)
+        if self._fixed is not None:
+            return NameTable._made(fixed=self._fixed[codes])
+        starts = self._offsets[codes]
+        lengths = self._offsets[codes + 1] - starts
+        return NameTable._made(_gathered(self._data, starts, lengths), lengths)
+
+    def __eq__(self, other):
+        if isinstance(other, (NameTable, list, tuple)):
+            return len(self) == len(other) and list(self) == list(other)
+        return NotImplemented
+
+    __hash__ = None
+
+    def __repr__(self):
+        shown = ", ".join(repr(name) for name in itertools.islice(self, 5))
+        return f"NameTable([{shown}{', ...' if len(self) > 5 else ''}], {len(self)} names)"
+
+
+def _padded(data, lengths, width):
+    """The names of ``data`` (concatenated UTF-8) of ``lengths`` as a numpy 'S{width}' array."""
+    count = len(lengths)
+    fixed = np.zeros(count, dtype=f"S{max(width, 1)}")
+    matrix = fixed.view(np.uint8).reshape(count, -1)
+    source = np.frombuffer(data, dtype=np.uint8) if len(data) else np.zeros(0, np.uint8)
+    columns = np.arange(matrix.shape[1])
+    start = 0
+    for first in range(0, count, _BLOCK):
+        part = lengths[first:first + _BLOCK]
+        end = start + int(part.sum())
+        # A boolean mask fills row by row, left to right: the bytes in their order.
+        matrix[first:first + len(part)][columns < part[:, None]] = source[start:end]
+        start = end
+    return fixed
+
+
+def _unpadded_size(fixed):
+    matrix = fixed.view(np.uint8).reshape(len(fixed), -1)
+    return int(sum(np.count_nonzero(matrix[first:first + _BLOCK]) for first in range(0, len(fixed), _BLOCK)))
+
+
+def _unpadded(fixed):
+    """(the UTF-8 bytes concatenated, the lengths) of a numpy 'S' array of names without NUL."""
+    matrix = fixed.view(np.uint8).reshape(len(fixed), -1)
+    lengths = np.count_nonzero(matrix, axis=1)
+    parts = [matrix[first:first + _BLOCK][matrix[first:first + _BLOCK] != 0].tobytes()
+             for first in range(0, len(fixed), _BLOCK)]
+    return b"".join(parts), lengths
+
+
+def _gathered(data, starts, lengths):
+    """The slices ``data[start:start + length]`` concatenated."""
+    if len(starts) <= 256:
+        return b"".join([data[a:a + n] for a, n in zip(starts.tolist(), lengths.tolist())])
+    source = np.frombuffer(data, dtype=np.uint8)
+    parts = []
+    for first in range(0, len(starts), _BLOCK):
+        start, length = starts[first:first + _BLOCK].astype(np.int64), lengths[first:first + _BLOCK].astype(np.int64)
+        ends = np.cumsum(length)
+        index = np.repeat(start - (ends - length), length) + np.arange(int(ends[-1]) if len(ends) else 0)
+        parts.append(source[index].tobytes())
+    return b"".join(parts)
+
+
+def distinct_names(data, lengths):
+    """(a :class:`NameTable` of the distinct names in order of first appearance, each name's index into it as
+    the smallest integer dtype) of names given as their UTF-8 bytes ``data`` (concatenated) and ``lengths``:
+    told apart by sorting them padded to one width, or, when a name holds a NUL or the lengths are so uneven
+    that the padding would cost more than four times the bytes, in a dict."""
+    lengths = np.asarray(lengths, dtype=np.int64)
+    count = len(lengths)
+    width = max(1, int(lengths.max())) if count else 1
+    if b"\0" in data or count * width > 4 * len(data) + (1 << 24):
+        return _distinct_in_dict(bytes(data), lengths)
+    fixed = _padded(data, lengths, width)
+    order = np.argsort(fixed, kind="stable")
+    ordered = fixed[order]
+    starts = np.ones(count, dtype=bool)
+    starts[1:] = ordered[1:] != ordered[:-1]
+    del ordered
+    group = np.cumsum(starts) - 1
+    first = order[starts]  # each name's first row (the sort is stable)
+    appearance = np.argsort(first, kind="stable")
+    dtype = index_dtype(len(first))
+    rank = np.empty(len(first), dtype=dtype)
+    rank[appearance] = np.arange(len(first))
+    codes = np.empty(count, dtype=dtype)
+    codes[order] = rank[group]
+    return NameTable._made(fixed=fixed[first[appearance]]), codes
+
+
+def _distinct_in_dict(data, lengths):
+    bounds = np.concatenate([[0], np.cumsum(lengths)]).tolist()
+    found = {}
+    codes = [found.setdefault(data[a:b], len(found)) for a, b in zip(bounds[:-1], bounds[1:])]
+    names = list(found)
+    return (NameTable._made(b"".join(names), np.fromiter(map(len, names), dtype=np.int64, count=len(names))),
+            np.array(codes, dtype=index_dtype(len(names))))
+
+
+def _numbers(typed, dtype):
+    """A typed ``array`` as a numpy array (not copied)."""
+    return np.frombuffer(typed, dtype=dtype) if len(typed) else np.zeros(0, dtype=dtype)
 
 
 @dataclass(frozen=True, eq=False)
@@ -69,15 +306,17 @@ class GroundControlPoint:
 
 class GcpRows:
     """GCP rows gathered as a reader parses them, without an object per row: the numbers in typed arrays, the
-    ids and photo names as indices into the distinct ones (each name held once). :meth:`to_set` makes the
-    :class:`GcpSet`."""
+    photo names as indices into the distinct ones, the ids so too while they are few (up to
+    ``ID_DICT_LIMIT`` distinct), else each row's id as its UTF-8 bytes, told apart at the end.
+    :meth:`to_set` makes the :class:`GcpSet`."""
 
     def __init__(self):
         self._numbers = array("d")  # x, y, z, col, row per row
-        self._lines = array("q")  # -1: no line
+        self._lines = array("i")  # -1: no line; widened to 64 bits by a line beyond 2**31
         self._photos = array("i")
-        self._ids = array("i")
-        self._photo_codes, self._id_codes = {}, {}
+        self._photo_codes = {}
+        self._id_codes, self._ids = {}, array("i")  # while the distinct ids are few
+        self._id_bytes, self._id_lengths = None, None  # then: each row's id, as UTF-8
         self._sigmas = None  # sigma_xy, sigma_z, sigma_px per row, once a row gives one
         self._checks = None  # 0/1 per row, once a row is a check point
 
@@ -89,15 +328,28 @@ class GcpRows:
         """One row (the values as :class:`GroundControlPoint` takes them)."""
         n = len(self._lines)
         self._numbers.extend((x, y, z, col, row))
-        self._lines.append(-1 if line is None else line)
+        try:
+            self._lines.append(-1 if line is None else line)
+        except OverflowError:
+            self._lines = array("q", self._lines)
+            self._lines.append(line)
         code = self._photo_codes.get(image)
         if code is None:
             code = self._photo_codes[image] = len(self._photo_codes)
         self._photos.append(code)
-        code = self._id_codes.get(gcp_id)
-        if code is None:
-            code = self._id_codes[gcp_id] = len(self._id_codes)
-        self._ids.append(code)
+        codes = self._id_codes
+        if codes is not None:
+            code = codes.get(gcp_id)
+            if code is None and len(codes) < ID_DICT_LIMIT:
+                code = codes[gcp_id] = len(codes)
+            if code is not None:
+                self._ids.append(code)
+            else:
+                self._keep_id_bytes()
+        if self._id_codes is None:
+            encoded = gcp_id.encode(*_UTF8)
+            self._id_bytes += encoded
+            self._id_lengths.append(len(encoded))
         if self._sigmas is None and not (sigma_xy != sigma_xy and sigma_z != sigma_z and sigma_px != sigma_px):
             self._sigmas = array("d", (_NAN,)) * (3 * n)
         if self._sigmas is not None:
@@ -107,18 +359,29 @@ class GcpRows:
         if self._checks is not None:
             self._checks.append(bool(check))
 
+    def _keep_id_bytes(self):
+        """From now on each row's id as its bytes (the rows so far too): the distinct ids are many."""
+        data, lengths = NameTable(self._id_codes).take(_numbers(self._ids, np.int32))._bytes()
+        self._id_bytes, self._id_lengths = bytearray(data), array("i", lengths.astype(np.int32).tobytes())
+        self._id_codes = self._ids = None
+
     def to_set(self, crs=None, source="", format="", warnings=None):
-        """The :class:`GcpSet` of these rows (the arrays are taken over, not copied)."""
-        numbers = np.frombuffer(self._numbers, dtype=float).reshape(-1, 5) if len(self) else np.zeros((0, 5))
+        """The :class:`GcpSet` of these rows (the numbers taken over, not copied; the indices in the smallest
+        integer type that holds them)."""
+        if self._id_codes is not None:
+            id_names = NameTable(self._id_codes)
+            id_codes = _numbers(self._ids, np.int32).astype(index_dtype(len(id_names)))
+        else:
+            id_names, id_codes = distinct_names(self._id_bytes, _numbers(self._id_lengths, np.int32))
+        lines = _numbers(self._lines, np.int32 if self._lines.typecode == "i" else np.int64)
         columns = {
-            "map_xyz": numbers[:, :3], "pixel_xy": numbers[:, 3:], "line": np.frombuffer(self._lines, dtype=np.int64),
-            "photo": np.frombuffer(self._photos, dtype=np.int32), "id": np.frombuffer(self._ids, dtype=np.int32),
-            "sigma": None if self._sigmas is None else np.frombuffer(self._sigmas, dtype=float).reshape(-1, 3),
-            "check": None if self._checks is None else np.frombuffer(self._checks, dtype=np.int8).astype(bool),
+            "map_xyz": _numbers(self._numbers, float).reshape(-1, 5)[:, :3],
+            "pixel_xy": _numbers(self._numbers, float).reshape(-1, 5)[:, 3:], "line": lines,
+            "photo": _numbers(self._photos, np.int32).astype(index_dtype(len(self._photo_codes))), "id": id_codes,
+            "sigma": None if self._sigmas is None else _numbers(self._sigmas, float).reshape(-1, 3),
+            "check": None if self._checks is None else _numbers(self._checks, np.int8).astype(bool),
         }
-        if len(self) == 0:
-            columns.update(line=np.zeros(0, np.int64), photo=np.zeros(0, np.int32), id=np.zeros(0, np.int32))
-        return GcpSet.from_columns(columns, list(self._photo_codes), list(self._id_codes), crs=crs, source=source,
+        return GcpSet.from_columns(columns, list(self._photo_codes), id_names, crs=crs, source=source,
                                    format=format, warnings=warnings)
 
 
@@ -142,12 +405,13 @@ class GcpSet:
     @classmethod
     def from_columns(cls, columns, photo_names, id_names, crs=None, source="", format="", warnings=None):
         """A set from its columns: ``map_xyz`` (n, 3), ``pixel_xy`` (n, 2), ``line`` (n,) (-1: none), ``photo`` and
-        ``id`` (n,) indices into ``photo_names`` and ``id_names``, ``sigma`` (n, 3) or None (all NaN), ``check``
-        (n,) or None (none is a check point)."""
+        ``id`` (n,) indices into ``photo_names`` (a list) and ``id_names`` (a :class:`NameTable` or a list of
+        strings), ``sigma`` (n, 3) or None (all NaN), ``check`` (n,) or None (none is a check point)."""
         gcps = cls.__new__(cls)
         gcps.crs, gcps.source, gcps.format = crs, source, format
         gcps.warnings = [] if warnings is None else warnings
-        gcps._columns, gcps._photo_names, gcps._id_names = columns, photo_names, id_names
+        gcps._columns, gcps._photo_names = columns, photo_names
+        gcps._id_names = id_names if isinstance(id_names, NameTable) else NameTable(id_names)
         gcps._clear()
         return gcps
 
@@ -229,7 +493,7 @@ class GcpSet:
 
     @property
     def id_names(self):
-        """The distinct GCP ids that :attr:`id_codes` index."""
+        """The distinct GCP ids that :attr:`id_codes` index (a :class:`NameTable`: strings made as read)."""
         return self._id_names
 
     def take(self, rows):
@@ -243,8 +507,8 @@ class GcpSet:
                    "photo": photo_codes, "id": id_codes,
                    "sigma": None if c["sigma"] is None else c["sigma"][rows],
                    "check": None if c["check"] is None else c["check"][rows]}
-        return GcpSet.from_columns(columns, [self._photo_names[k] for k in photo_used],
-                                   [self._id_names[k] for k in id_used], self.crs, self.source, self.format,
+        return GcpSet.from_columns(columns, [self._photo_names[k] for k in photo_used.tolist()],
+                                   self._id_names.take(id_used), self.crs, self.source, self.format,
                                    list(self.warnings))
 
     def _photo_groups(self):
@@ -334,6 +598,14 @@ class GcpSet:
         """(n, 2) pixel column, row (GDAL convention)."""
         return np.array(self._columns["pixel_xy"], dtype=float)
 
+    def map_xyz_of(self, rows):
+        """(len(rows), 3) map coordinates of rows ``rows`` (a copy; not the whole list's)."""
+        return self._columns["map_xyz"][rows]
+
+    def pixel_xy_of(self, rows):
+        """(len(rows), 2) pixel column, row of rows ``rows`` (a copy)."""
+        return self._columns["pixel_xy"][rows]
+
     def with_crs(self, crs):
         """A copy in ``crs`` (the same rows, read as coordinates of that CRS; the warnings a copy of the list)."""
         return GcpSet.from_columns(self._columns, self._photo_names, self._id_names, crs, self.source, self.format,
@@ -357,11 +629,13 @@ class GcpSet:
 
 
 def _used(codes):
-    """(the distinct codes in order of first appearance, ``codes`` renumbered 0, 1, ... in that order)."""
+    """(the distinct codes in order of first appearance, ``codes`` renumbered 0, 1, ... in that order, in the
+    smallest integer dtype)."""
     present, first, inverse = np.unique(codes, return_index=True, return_inverse=True)
-    rank = np.empty(len(present), dtype=np.int32)
-    rank[np.argsort(first, kind="stable")] = np.arange(len(present), dtype=np.int32)
-    return present[np.argsort(first, kind="stable")].tolist(), rank[inverse.reshape(-1)]
+    appearance = np.argsort(first, kind="stable")
+    rank = np.empty(len(present), dtype=index_dtype(len(present)))
+    rank[appearance] = np.arange(len(present))
+    return present[appearance], rank[inverse.reshape(-1)]
 
 
 def image_key(name):

@@ -329,5 +329,5 @@ CHECK_BLOCK_ROWS = 1 << 16
 
 def _columns_of(gcps, rows):
     """The photo and id codes, map and pixel coordinates of ``rows`` (a block of whole photos, or every row)."""
-    part = gcps if len(rows) == len(gcps) else gcps.take(rows)
-    return {"photo": part.photo_codes, "id": part.id_codes, "map_xyz": part.map_xyz, "pixel_xy": part.pixel_xy}
+    return {"photo": gcps.photo_codes[rows], "id": gcps.id_codes[rows], "map_xyz": gcps.map_xyz_of(rows),
+            "pixel_xy": gcps.pixel_xy_of(rows)}

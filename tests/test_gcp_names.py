@@ -1,0 +1,160 @@
+"""The GCP ids held as UTF-8 bytes (NameTable), distinct ids told apart without a dict, and the columns held in
+the smallest types that lose nothing."""
+
+import pickle
+import tracemalloc
+
+import numpy as np
+import pytest
+
+from resection.core import gcp
+from resection.core.gcp import GcpRows, GcpSet, NameTable, distinct_names, index_dtype
+from resection.core.io import read_gcps
+
+# Uniform lengths (held padded to one width) and uneven ones with a NUL, an accent, an empty name and a lone
+# surrogate (held as one buffer with offsets).
+UNIFORM = ["g01", "g02", "Pé", "g01", "X_9"]
+UNEVEN = ["a", "a much longer name than the others", "", "with\0nul", "Pé", "\udcff", "a"]
+
+
+def _encoded(names):
+    return [name.encode("utf-8", "surrogatepass") for name in names]
+
+
+@pytest.mark.parametrize("names", [UNIFORM, UNEVEN], ids=["uniform", "uneven"])
+def test_a_name_table_gives_back_each_name_it_was_given(names):
+    table = NameTable(names)
+    assert len(table) == len(names) and list(table) == names and table == names and table == tuple(names)
+    assert [table[k] for k in range(len(names))] == names and table[-1] == names[-1]
+    assert table[np.int16(1)] == names[1]
+    with pytest.raises(IndexError):
+        table[len(names)]
+    picked = table.take(np.array([3, 0, 3], dtype=np.int8))
+    assert picked == [names[3], names[0], names[3]]
+    assert pickle.loads(pickle.dumps(table)) == names
+    assert table.joined(b"\0") == b"\0".join(_encoded(names))
+    assert all(name in table for name in names)
+    assert "g0" not in table and "a much" not in table and "zz" not in table and 5 not in table
+    assert table != names[:-1] and table != names[::-1]
+
+
+def test_a_name_table_holds_the_bytes_and_little_more():
+    """Padded to one width when that is smaller than a buffer with offsets, else a buffer: either way the
+    pickled table is about the names' bytes, not a Python string each (about 50 bytes more a name)."""
+    uniform = [f"g{k:07d}" for k in range(10000)]
+    uneven = [f"g{k}" + "x" * (k % 50) for k in range(10000)]
+    for names in (uniform, uneven):
+        size = sum(map(len, _encoded(names)))
+        held = len(pickle.dumps(NameTable(names)))
+        assert held < size + 4 * len(names) + 1000, (held, size)
+    assert len(pickle.dumps(NameTable(uniform))) < 8 * 10000 + 1000  # 8 bytes a name, no offsets
+
+
+def _reference(names):
+    first = {}
+    codes = [first.setdefault(name, len(first)) for name in names]
+    return list(first), codes
+
+
+@pytest.mark.parametrize("kind", ["short", "with NUL", "one very long"])
+def test_distinct_names_are_those_a_dict_finds_in_order_of_first_appearance(kind):
+    rng = np.random.default_rng(5)
+    names = [f"p{k}" for k in rng.integers(0, 700, 3000)] + ["", "p1", ""]
+    if kind == "with NUL":
+        names[17] = "p\0"
+    if kind == "one very long":  # padding every name to its width would cost more than a dict
+        names[100] = "L" * 10000
+    encoded = _encoded(names)
+    table, codes = distinct_names(b"".join(encoded), np.array([len(e) for e in encoded]))
+    expected_names, expected_codes = _reference(names)
+    assert table == expected_names and codes.tolist() == expected_codes
+    assert codes.dtype == index_dtype(len(expected_names)) == np.int16
+
+
+def _odm(tmp_path, photos=6, per_photo=5):
+    """An ODM list whose ids are distinct across photos ('g<photo>_<k>'), with in photo 'p2' an id used twice
+    elsewhere (lines 15 and 33), and an exact repeat of a row."""
+    lines = ["EPSG:32633"]
+    for k in range(photos):
+        for i in range(per_photo):
+            lines.append(f"{500000 + 100 * k + 7 * i} {4100000 + 11 * i} {10 + i} {300 + 500 * i} {200 + 400 * i} "
+                         f"p{k}.jpg g{k}_{i}")
+    lines.append("500250 4100050 12 800 600 p2.jpg g2_3")  # id g2_3 again, elsewhere
+    lines.append("500000 4100000 10 300 200 p0.jpg g0_0")  # the same row as line 2
+    path = tmp_path / "gcp_list.txt"
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+def test_a_list_of_many_distinct_ids_reads_as_one_of_few(tmp_path, monkeypatch):
+    """Beyond ID_DICT_LIMIT distinct ids the rows' ids are kept as bytes and told apart at the end: the same
+    GCPs, ids, warnings (the duplicate id named with its lines) and photo subsets as through the dict."""
+    path = _odm(tmp_path)
+    few = read_gcps(path)
+    monkeypatch.setattr(gcp, "ID_DICT_LIMIT", 4)
+    many = read_gcps(path)
+    assert many.points == few.points and many.ids == few.ids and many.id_names == few.id_names
+    assert many.warnings == few.warnings
+    assert any("GCP id 'g2_3' appears 2 times in photo 'p2.jpg' (lines 15, 32)" in w for w in many.warnings)
+    assert any("line 33: the same point twice: GCP 'g0_0' in photo 'p0.jpg' (line 33) repeats line 2" in w
+               for w in many.warnings)
+    for photo in ("p0", "p2", "p5.jpg"):
+        assert many.for_image(photo).points == few.for_image(photo).points
+        assert many.for_image(photo).warnings == few.for_image(photo).warnings
+    assert many.for_image("p2").id_names == ["g2_0", "g2_1", "g2_2", "g2_3", "g2_4"]
+    back = pickle.loads(pickle.dumps(many))  # what a worker is sent
+    assert back.points == many.points and back.id_names == many.id_names
+
+
+def test_the_columns_are_held_in_the_smallest_types_that_lose_nothing(tmp_path):
+    gcps = read_gcps(_odm(tmp_path))
+    columns = gcps._columns
+    assert columns["photo"].dtype == np.int8 and columns["id"].dtype == np.int8
+    assert columns["line"].dtype == np.int32 and columns["sigma"] is None and columns["check"] is None
+    assert columns["map_xyz"].dtype == columns["pixel_xy"].dtype == np.float64
+    csv = tmp_path / "gcps.csv"
+    csv.write_text("id,x,y,z,col,row,sigma_xy,check\n" + "".join(
+        f"c{k},{500000 + k},{4100000 + 3 * k},{k},{10 + 5 * k},{20 + 7 * k},{'' if k % 2 else 0.05},"
+        f"{'check' if k == 3 else ''}\n" for k in range(300)), encoding="utf-8")
+    with_sigma = read_gcps(csv, crs="EPSG:32633")
+    assert with_sigma._columns["id"].dtype == np.int16 and with_sigma._columns["sigma"].shape == (300, 3)
+    assert with_sigma.point(0).sigma_xy == 0.05 and np.isnan(with_sigma.point(1).sigma_xy)
+    assert [p.check for p in with_sigma.points[:5]] == [False, False, False, True, False]
+
+
+def test_a_line_beyond_32_bits_widens_the_line_column():
+    rows = GcpRows()
+    rows.add("a", 1.0, 2.0, 3.0, 4.0, 5.0, "p.jpg", line=7)
+    rows.add("b", 1.0, 2.0, 3.0, 4.0, 5.0, "p.jpg", line=2 ** 33)
+    rows.add("c", 1.0, 2.0, 3.0, 4.0, 5.0, "p.jpg")
+    gcps = rows.to_set()
+    assert [gcps.line(k) for k in range(3)] == [7, 2 ** 33, None]
+
+
+def test_index_dtype_is_the_smallest_that_indexes_every_item():
+    assert [index_dtype(n) for n in (0, 128, 129, 32768, 32769, 2 ** 31, 2 ** 31 + 1)] == [
+        np.int8, np.int8, np.int16, np.int16, np.int32, np.int32, np.int64]
+
+
+@pytest.mark.parametrize("limit", [gcp.ID_DICT_LIMIT, 1000], ids=["ids in a dict", "ids as bytes"])
+def test_a_list_whose_every_row_has_its_own_id_is_held_in_a_few_tens_of_bytes_a_row(tmp_path, monkeypatch, limit):
+    """20 000 rows of 1 000 photos, every id distinct ('g<photo>_<k>'): the numbers (40 bytes a row), the
+    indices and the ids' bytes; a Python string an id would add more than 50 bytes a row."""
+    lines = ["EPSG:32633"] + [f"{500000 + 0.5 * r:.3f} {4100000 + 0.25 * r:.3f} 12.5 {100 + 190 * (r % 20)}.5 "
+                              f"{100 + 140 * (r % 20)}.25 IMG_{r // 20:06d}.JPG g{r // 20}_{r % 20}" for r in range(20000)]
+    path = tmp_path / "gcp_list.txt"
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    del lines
+    monkeypatch.setattr(gcp, "ID_DICT_LIMIT", limit)
+    tracemalloc.start()
+    try:
+        before = tracemalloc.get_traced_memory()[0]
+        gcps = read_gcps(path)
+        assert len(gcps.images) == 1000
+        held = tracemalloc.get_traced_memory()[0] - before
+    finally:
+        tracemalloc.stop()
+    assert len(gcps) == 20000 and len(gcps.id_names) == 20000 and not gcps.warnings
+    assert held / len(gcps) < 90, held / len(gcps)
+    assert gcps.for_image("IMG_000999").points[19].id == "g999_19"
+    assert isinstance(gcps, GcpSet) and gcps.id_names[12345] == "g617_5"
