@@ -512,21 +512,41 @@ class GcpSet:
                                    list(self.warnings))
 
     def _photo_groups(self):
-        """({photo key: rows (sorted)}, photo names in order of first appearance): made once."""
+        """The rows of each photo (by :func:`image_key`), made once: (the keys, sorted, as UTF-8 bytes ending in
+        0xFF (which UTF-8 never holds, so that no trailing NUL is lost), each key's first and end position in
+        ``order``, ``order`` (rows grouped by key, each key's in file order; None when the file lists each
+        photo's rows together: the positions are then rows), the photo names in order of first appearance)."""
         if self._groups is None:
             photo = self._columns["photo"]
             present, first = np.unique(photo, return_index=True)
-            names = [self._photo_names[k] for k in present[np.argsort(first, kind="stable")]]
-            key_codes, by_key = {}, np.zeros(len(self._photo_names), dtype=np.int32)
-            for code, name in enumerate(self._photo_names):
-                by_key[code] = key_codes.setdefault(image_key(name), len(key_codes))
-            row_keys = by_key[photo]
-            order = np.argsort(row_keys, kind="stable").astype(np.int32)  # rows of a key stay in file order
-            bounds = np.searchsorted(row_keys[order], np.arange(len(key_codes) + 1))
-            self._groups = ({key: (int(bounds[k]), int(bounds[k + 1])) for key, k in key_codes.items()},
-                            order, names)
-        ranges, order, names = self._groups
-        return ranges, order, names
+            names = [self._photo_names[k] for k in present[np.argsort(first, kind="stable")].tolist()]
+            keys, key_of_code = np.unique(np.array([image_key(name).encode(*_UTF8) + b"\xff"
+                                                    for name in self._photo_names], dtype=bytes), return_inverse=True)
+            row_keys = key_of_code.reshape(-1)[photo]
+            changes = np.flatnonzero(row_keys[1:] != row_keys[:-1]) + 1
+            runs = np.concatenate([[0], changes]) if len(photo) else changes
+            position = np.int32 if len(photo) < 2 ** 31 else np.int64
+            starts, ends = np.zeros(len(keys), dtype=position), np.zeros(len(keys), dtype=position)
+            if len(runs) == len(np.unique(row_keys)):  # each key's rows together
+                order = None
+                starts[row_keys[runs]] = runs
+                ends[row_keys[runs]] = np.append(runs[1:], len(photo))
+            else:
+                order = np.argsort(row_keys, kind="stable").astype(position)  # rows of a key stay in file order
+                bounds = np.searchsorted(row_keys[order], np.arange(len(keys) + 1))
+                starts[:], ends[:] = bounds[:-1], bounds[1:]
+            self._groups = (keys, starts, ends, order, names)
+        return self._groups
+
+    def _rows_of_key(self, key):
+        """The rows (ascending) whose photo has :func:`image_key` ``key``: empty when none has."""
+        keys, starts, ends, order, _ = self._photo_groups()
+        wanted = key.encode(*_UTF8) + b"\xff"
+        at = int(np.searchsorted(keys, wanted)) if len(wanted) <= keys.dtype.itemsize else len(keys)
+        if at == len(keys) or keys[at] != wanted:
+            return np.zeros(0, dtype=np.intp)
+        start, end = int(starts[at]), int(ends[at])
+        return np.arange(start, end) if order is None else order[start:end]
 
     def row_blocks(self, max_rows):
         """Row indices (ascending arrays) in blocks of whole photos (by :func:`image_key`), about ``max_rows``
@@ -535,14 +555,16 @@ class GcpSet:
         if len(self) <= max_rows:
             yield np.arange(len(self))
             return
-        ranges, order, _ = self._photo_groups()
-        bounds = sorted(ranges.values())
+        _, starts, ends, order, _ = self._photo_groups()
+        by_start = np.argsort(starts, kind="stable")
+        bounds = list(zip(starts[by_start].tolist(), ends[by_start].tolist()))
         start = 0
         while start < len(bounds):
             end = start
             while end < len(bounds) and (end == start or bounds[end][1] - bounds[start][0] <= max_rows):
                 end += 1
-            yield np.sort(order[bounds[start][0]:bounds[end - 1][1]])
+            first, last = bounds[start][0], bounds[end - 1][1]
+            yield np.arange(first, last) if order is None else np.sort(order[first:last])
             start = end
 
     def _warning_photos(self):
@@ -557,7 +579,7 @@ class GcpSet:
     @property
     def images(self):
         """Photo ids in order of first appearance."""
-        return list(self._photo_groups()[2])
+        return list(self._photo_groups()[4])
 
     def for_image(self, image):
         """The GCPs of one photo; the photo may be named with or without its folder or extension."""
@@ -569,14 +591,13 @@ class GcpSet:
                 )
             return self
         wanted = image_key(image)
-        ranges, order, _ = self._photo_groups()
-        start, end = ranges.get(wanted, (0, 0))
-        if start == end:
+        rows = self._rows_of_key(wanted)
+        if not len(rows):
             raise InputError(
                 f"Photo {image!r} is not in {self.source or 'the GCP list'}; it holds "
                 f"{', '.join(repr(i) for i in self.images) or 'no photos'}."
             )
-        chosen = self.take(order[start:end])
+        chosen = self.take(rows)
         # Keep the file's warnings that concern this photo, or no photo in particular.
         chosen.warnings = [w for w, named in zip(self.warnings, self._warning_photos())
                            if all(image_key(name) == wanted for name in named)]
