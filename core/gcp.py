@@ -225,7 +225,7 @@ def distinct_names(data, lengths):
     the smallest integer dtype) of names given as their UTF-8 bytes ``data`` (concatenated) and ``lengths``:
     told apart by sorting them padded to one width, or, when a name holds a NUL or the lengths are so uneven
     that the padding would cost more than four times the bytes, in a dict."""
-    lengths = np.asarray(lengths, dtype=np.int64)
+    lengths = np.asarray(lengths)
     count = len(lengths)
     width = max(1, int(lengths.max())) if count else 1
     if b"\0" in data or count * width > 4 * len(data) + (1 << 24):
@@ -236,12 +236,14 @@ def distinct_names(data, lengths):
     starts = np.ones(count, dtype=bool)
     starts[1:] = ordered[1:] != ordered[:-1]
     del ordered
-    group = np.cumsum(starts) - 1
+    group = np.cumsum(starts, dtype=index_dtype(count))
+    group -= 1
     first = order[starts]  # each name's first row (the sort is stable)
     appearance = np.argsort(first, kind="stable")
     dtype = index_dtype(len(first))
     rank = np.empty(len(first), dtype=dtype)
     rank[appearance] = np.arange(len(first))
+    del starts
     codes = np.empty(count, dtype=dtype)
     codes[order] = rank[group]
     return NameTable._made(fixed=fixed[first[appearance]]), codes
@@ -366,13 +368,16 @@ class GcpRows:
         self._id_codes = self._ids = None
 
     def to_set(self, crs=None, source="", format="", warnings=None):
-        """The :class:`GcpSet` of these rows (the numbers taken over, not copied; the indices in the smallest
-        integer type that holds them)."""
+        """The :class:`GcpSet` of these rows, once: the numbers are taken over, not copied, the indices put in the
+        smallest integer type that holds them, and the rows let go of the rest (a reader's caller may hold
+        them while the set is checked)."""
         if self._id_codes is not None:
             id_names = NameTable(self._id_codes)
             id_codes = _numbers(self._ids, np.int32).astype(index_dtype(len(id_names)))
         else:
-            id_names, id_codes = distinct_names(self._id_bytes, _numbers(self._id_lengths, np.int32))
+            id_bytes, self._id_bytes = self._id_bytes, None
+            id_names, id_codes = distinct_names(id_bytes, _numbers(self._id_lengths, np.int32))
+            del id_bytes
         lines = _numbers(self._lines, np.int32 if self._lines.typecode == "i" else np.int64)
         columns = {
             "map_xyz": _numbers(self._numbers, float).reshape(-1, 5)[:, :3],
@@ -381,8 +386,10 @@ class GcpRows:
             "sigma": None if self._sigmas is None else _numbers(self._sigmas, float).reshape(-1, 3),
             "check": None if self._checks is None else _numbers(self._checks, np.int8).astype(bool),
         }
-        return GcpSet.from_columns(columns, list(self._photo_codes), id_names, crs=crs, source=source,
-                                   format=format, warnings=warnings)
+        photo_names = list(self._photo_codes)
+        self._photos = self._photo_codes = self._ids = self._id_codes = self._id_lengths = None
+        return GcpSet.from_columns(columns, photo_names, id_names, crs=crs, source=source, format=format,
+                                   warnings=warnings)
 
 
 class GcpSet:
