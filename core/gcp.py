@@ -225,25 +225,37 @@ def distinct_names(data, lengths):
     the smallest integer dtype) of names given as their UTF-8 bytes ``data`` (concatenated) and ``lengths``:
     told apart by sorting them padded to one width, or, when a name holds a NUL or the lengths are so uneven
     that the padding would cost more than four times the bytes, in a dict."""
-    lengths = np.asarray(lengths)
+    fixed = padded_names(data, lengths)
+    return _distinct_in_dict(bytes(data), lengths) if fixed is None else distinct_padded(fixed)
+
+
+def padded_names(data, lengths):
+    """The names (UTF-8 ``data`` of ``lengths``) as a numpy 'S' array of their greatest length, or None when a
+    name holds a NUL or the padding would cost more than four times the bytes (and 16 MB)."""
     count = len(lengths)
     width = max(1, int(lengths.max())) if count else 1
     if b"\0" in data or count * width > 4 * len(data) + (1 << 24):
-        return _distinct_in_dict(bytes(data), lengths)
-    fixed = _padded(data, lengths, width)
+        return None
+    return _padded(data, lengths, width)
+
+
+def distinct_padded(fixed):
+    """:func:`distinct_names` of names padded to one width (``padded_names``)."""
+    count = len(fixed)
     order = np.argsort(fixed, kind="stable")
-    ordered = fixed[order]
     starts = np.ones(count, dtype=bool)
-    starts[1:] = ordered[1:] != ordered[:-1]
-    del ordered
+    for first in range(1, count, _BLOCK):  # neighbours compared a block at a time: no sorted copy of them all
+        rows = order[first - 1:first + _BLOCK]
+        ordered = fixed[rows]
+        starts[first:first + len(rows) - 1] = ordered[1:] != ordered[:-1]
     group = np.cumsum(starts, dtype=index_dtype(count))
     group -= 1
     first = order[starts]  # each name's first row (the sort is stable)
+    del starts
     appearance = np.argsort(first, kind="stable")
     dtype = index_dtype(len(first))
     rank = np.empty(len(first), dtype=dtype)
     rank[appearance] = np.arange(len(first))
-    del starts
     codes = np.empty(count, dtype=dtype)
     codes[order] = rank[group]
     return NameTable._made(fixed=fixed[first[appearance]]), codes
@@ -323,7 +335,7 @@ class GcpRows:
         self._checks = None  # 0/1 per row, once a row is a check point
 
     def __len__(self):
-        return len(self._lines)
+        return len(self._numbers) // 5
 
     def add(self, gcp_id, x, y, z, col, row, image="", line=None, sigma_xy=_NAN, sigma_z=_NAN, sigma_px=_NAN,
             check=False):
@@ -375,10 +387,17 @@ class GcpRows:
             id_names = NameTable(self._id_codes)
             id_codes = _numbers(self._ids, np.int32).astype(index_dtype(len(id_names)))
         else:
-            id_bytes, self._id_bytes = self._id_bytes, None
-            id_names, id_codes = distinct_names(id_bytes, _numbers(self._id_lengths, np.int32))
-            del id_bytes
+            lengths = _numbers(self._id_lengths, np.int32)
+            fixed = padded_names(self._id_bytes, lengths)
+            if fixed is None:
+                id_names, id_codes = _distinct_in_dict(bytes(self._id_bytes), lengths)
+            else:  # the bytes let go of before the sorting's scratch is made
+                self._id_bytes = self._id_lengths = lengths = None
+                id_names, id_codes = distinct_padded(fixed)
+                del fixed
         lines = _numbers(self._lines, np.int32 if self._lines.typecode == "i" else np.int64)
+        if len(lines) > 1 and lines[0] >= 0 and lines[-1] - lines[0] == len(lines) - 1 and np.all(np.diff(lines) == 1):
+            lines, self._lines = int(lines[0]), None  # a row a line: the first line says them all
         columns = {
             "map_xyz": _numbers(self._numbers, float).reshape(-1, 5)[:, :3],
             "pixel_xy": _numbers(self._numbers, float).reshape(-1, 5)[:, 3:], "line": lines,
@@ -411,7 +430,8 @@ class GcpSet:
 
     @classmethod
     def from_columns(cls, columns, photo_names, id_names, crs=None, source="", format="", warnings=None):
-        """A set from its columns: ``map_xyz`` (n, 3), ``pixel_xy`` (n, 2), ``line`` (n,) (-1: none), ``photo`` and
+        """A set from its columns: ``map_xyz`` (n, 3), ``pixel_xy`` (n, 2), ``line`` (n,) (-1: none) or an int
+        (the first row's line, each further row on the next line), ``photo`` and
         ``id`` (n,) indices into ``photo_names`` (a list) and ``id_names`` (a :class:`NameTable` or a list of
         strings), ``sigma`` (n, 3) or None (all NaN), ``check`` (n,) or None (none is a check point)."""
         gcps = cls.__new__(cls)
@@ -441,7 +461,7 @@ class GcpSet:
         return state
 
     def __len__(self):
-        return len(self._columns["line"])
+        return len(self._columns["map_xyz"])
 
     def __iter__(self):
         return iter(self.points)
@@ -472,16 +492,33 @@ class GcpSet:
         """Row ``row`` as a :class:`GroundControlPoint`."""
         c = self._columns
         (x, y, z), (col, pixel_row) = c["map_xyz"][row].tolist(), c["pixel_xy"][row].tolist()
-        line = int(c["line"][row])
+        line = self.line(row)
         sigma = (_NAN, _NAN, _NAN) if c["sigma"] is None else c["sigma"][row].tolist()
         return GroundControlPoint(self._id_names[c["id"][row]], x, y, z, col, pixel_row,
-                                  self._photo_names[c["photo"][row]], None if line < 0 else line, *sigma,
+                                  self._photo_names[c["photo"][row]], line, *sigma,
                                   check=bool(c["check"] is not None and c["check"][row]))
 
     def line(self, row):
         """The source line of row ``row`` (None when the source has no lines)."""
-        line = int(self._columns["line"][row])
-        return None if line < 0 else line
+        line = self._columns["line"]
+        if isinstance(line, np.ndarray):
+            line = int(line[row])
+            return None if line < 0 else line
+        row = operator.index(row)
+        if not -len(self) <= row < len(self):
+            raise IndexError(f"row {row} of {len(self)}")
+        return line + row % len(self)
+
+    def _line_column(self, rows):
+        """The line column of ``rows`` (an index array): an array (-1: none), or an int when the rows are
+        consecutive lines."""
+        line = self._columns["line"]
+        if isinstance(line, np.ndarray):
+            return line[rows]
+        rows = np.asarray(rows, dtype=np.int64) % max(len(self), 1)
+        if len(rows) > 1 and rows[-1] - rows[0] == len(rows) - 1 and np.all(np.diff(rows) == 1):
+            return line + int(rows[0])  # still a row a line
+        return (rows + line).astype(np.int32 if line + len(self) < 2 ** 31 else np.int64)
 
     @property
     def photo_codes(self):
@@ -510,7 +547,7 @@ class GcpSet:
         c = self._columns
         photo_used, photo_codes = _used(c["photo"][rows])
         id_used, id_codes = _used(c["id"][rows])
-        columns = {"map_xyz": c["map_xyz"][rows], "pixel_xy": c["pixel_xy"][rows], "line": c["line"][rows],
+        columns = {"map_xyz": c["map_xyz"][rows], "pixel_xy": c["pixel_xy"][rows], "line": self._line_column(rows),
                    "photo": photo_codes, "id": id_codes,
                    "sigma": None if c["sigma"] is None else c["sigma"][rows],
                    "check": None if c["check"] is None else c["check"][rows]}

@@ -110,7 +110,15 @@ def test_the_columns_are_held_in_the_smallest_types_that_lose_nothing(tmp_path):
     gcps = read_gcps(_odm(tmp_path))
     columns = gcps._columns
     assert columns["photo"].dtype == np.int8 and columns["id"].dtype == np.int8
-    assert columns["line"].dtype == np.int32 and columns["sigma"] is None and columns["check"] is None
+    assert columns["sigma"] is None and columns["check"] is None
+    assert columns["line"] == 2 and [p.line for p in gcps.for_image("p5").points] == [27, 28, 29, 30, 31]  # a row a line
+    assert gcps.line(-1) == 32 and gcps.point(30).line == 32
+    commented = tmp_path / "commented.txt"
+    text = _odm(tmp_path).read_text(encoding="utf-8").splitlines()
+    commented.write_text("\n".join(text[:5] + ["# a comment"] + text[5:]) + "\n", encoding="utf-8")
+    lines = read_gcps(commented)
+    assert lines._columns["line"].dtype == np.int32
+    assert [p.line for p in lines.for_image("p0").points] == [2, 3, 4, 5, 7]
     assert columns["map_xyz"].dtype == columns["pixel_xy"].dtype == np.float64
     csv = tmp_path / "gcps.csv"
     csv.write_text("id,x,y,z,col,row,sigma_xy,check\n" + "".join(
