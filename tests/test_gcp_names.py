@@ -2,13 +2,12 @@
 the smallest types that lose nothing."""
 
 import pickle
-import tracemalloc
 
 import numpy as np
 import pytest
 
 from resection.core import gcp
-from resection.core.gcp import GcpRows, GcpSet, NameTable, distinct_names, index_dtype
+from resection.core.gcp import GcpRows, NameTable, distinct_names, index_dtype
 from resection.core.io import read_gcps
 
 # Uniform lengths (held padded to one width) and uneven ones with a NUL, an accent, an empty name and a lone
@@ -142,27 +141,3 @@ def test_a_line_beyond_32_bits_widens_the_line_column():
 def test_index_dtype_is_the_smallest_that_indexes_every_item():
     assert [index_dtype(n) for n in (0, 128, 129, 32768, 32769, 2 ** 31, 2 ** 31 + 1)] == [
         np.int8, np.int8, np.int16, np.int16, np.int32, np.int32, np.int64]
-
-
-@pytest.mark.parametrize("limit", [gcp.ID_DICT_LIMIT, 1000], ids=["ids in a dict", "ids as bytes"])
-def test_a_list_whose_every_row_has_its_own_id_is_held_in_a_few_tens_of_bytes_a_row(tmp_path, monkeypatch, limit):
-    """20 000 rows of 1 000 photos, every id distinct ('g<photo>_<k>'): the numbers (40 bytes a row), the
-    indices and the ids' bytes; a Python string an id would add more than 50 bytes a row."""
-    lines = ["EPSG:32633"] + [f"{500000 + 0.5 * r:.3f} {4100000 + 0.25 * r:.3f} 12.5 {100 + 190 * (r % 20)}.5 "
-                              f"{100 + 140 * (r % 20)}.25 IMG_{r // 20:06d}.JPG g{r // 20}_{r % 20}" for r in range(20000)]
-    path = tmp_path / "gcp_list.txt"
-    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
-    del lines
-    monkeypatch.setattr(gcp, "ID_DICT_LIMIT", limit)
-    tracemalloc.start()
-    try:
-        before = tracemalloc.get_traced_memory()[0]
-        gcps = read_gcps(path)
-        assert len(gcps.images) == 1000
-        held = tracemalloc.get_traced_memory()[0] - before
-    finally:
-        tracemalloc.stop()
-    assert len(gcps) == 20000 and len(gcps.id_names) == 20000 and not gcps.warnings
-    assert held / len(gcps) < 90, held / len(gcps)
-    assert gcps.for_image("IMG_000999").points[19].id == "g999_19"
-    assert isinstance(gcps, GcpSet) and gcps.id_names[12345] == "g617_5"

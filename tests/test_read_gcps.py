@@ -699,15 +699,25 @@ def test_a_set_s_points_cannot_be_changed_in_place_only_set_whole(tmp_path):
     assert [p.id for p in gcps.for_image("p9.jpg")] == ["new"]
 
 
-def test_a_list_of_many_photos_is_held_in_a_few_tens_of_bytes_a_row(tmp_path):
-    """The readers build columns, not an object per row: reading 20 000 rows of 1 000 photos holds under
-    120 bytes a row (a GroundControlPoint record alone takes more than 150), the photos grouped included."""
+@pytest.mark.parametrize("distinct, limit, bound", [(False, None, 80), (True, None, 90), (True, 1000, 90)],
+                         ids=["ids repeated", "every id its own", "every id its own, beyond the ids' dict"])
+def test_a_list_of_many_photos_is_held_in_a_few_tens_of_bytes_a_row(tmp_path, monkeypatch, distinct, limit, bound):
+    """The readers build columns, not an object per row, and hold the ids as bytes: reading 20 000 rows of
+    1 000 photos holds under 80 bytes a row, the photos grouped included, when the ids repeat from photo to
+    photo, under 90 when every row has an id of its own ('g<photo>_<k>'; a Python string an id would add
+    more than 50 bytes a row), whether the distinct ids are counted in a dict or, beyond
+    ``gcp.ID_DICT_LIMIT``, told apart from their bytes."""
     import tracemalloc
 
+    from resection.core import gcp
+
     lines = ["EPSG:32633"] + [f"{500000 + 0.5 * r:.3f} {4100000 + 0.25 * r:.3f} 12.5 {100 + 190 * (r % 20)}.5 "
-                              f"{100 + 140 * (r % 20)}.25 IMG_{r // 20:06d}.JPG g{r % 20}" for r in range(20000)]
+                              f"{100 + 140 * (r % 20)}.25 IMG_{r // 20:06d}.JPG g{f'{r // 20}_' if distinct else ''}{r % 20}"
+                              for r in range(20000)]
     path = write(tmp_path, "gcp_list.txt", "\n".join(lines) + "\n")
     del lines
+    if limit is not None:
+        monkeypatch.setattr(gcp, "ID_DICT_LIMIT", limit)
     tracemalloc.start()
     try:
         before = tracemalloc.get_traced_memory()[0]
@@ -716,6 +726,6 @@ def test_a_list_of_many_photos_is_held_in_a_few_tens_of_bytes_a_row(tmp_path):
         held = tracemalloc.get_traced_memory()[0] - before
     finally:
         tracemalloc.stop()
-    assert len(gcps) == 20000 and not gcps.warnings
-    assert held / len(gcps) < 120
-    assert gcps.for_image("IMG_000999").points[19].id == "g19"
+    assert len(gcps) == 20000 and not gcps.warnings and len(gcps.id_names) == (20000 if distinct else 20)
+    assert held / len(gcps) < bound, held / len(gcps)
+    assert gcps.for_image("IMG_000999").points[19].id == ("g999_19" if distinct else "g19")
