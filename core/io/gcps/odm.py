@@ -104,7 +104,7 @@ def parse_lines(path, lines, crs_override=None, image=None):
         y = parse_number(tokens[1], path, number, "geo_y")
         z = parse_number(tokens[2], path, number, "geo_z", allow_nan=True)
         if named:
-            gcp_id = tokens[6]  # GcpRows keeps one string per distinct id
+            gcp_id = tokens[6]  # GcpRows keeps the ids as bytes, not a string each
         else:  # numbered by the first row of each map position in the whole file, whichever photo
             key = (x, y, "nan" if z != z else z)
             gcp_id = ids_by_position.setdefault(key, f"gcp{len(ids_by_position) + 1}")
