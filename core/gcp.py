@@ -39,10 +39,13 @@ _UTF8 = ("utf-8", "surrogatepass")  # any str round-trips, even a lone surrogate
 
 def index_dtype(count):
     """The smallest signed integer dtype whose values index ``count`` items."""
-    for dtype in (np.int8, np.int16, np.int32):
-        if count <= int(np.iinfo(dtype).max) + 1:
-            return np.dtype(dtype)
+    for limit, dtype in _INDEX_DTYPES:
+        if count <= limit:
+            return dtype
     return np.dtype(np.int64)
+
+
+_INDEX_DTYPES = tuple((int(np.iinfo(t).max) + 1, np.dtype(t)) for t in (np.int8, np.int16, np.int32))
 
 
 class NameTable:
@@ -79,8 +82,9 @@ class NameTable:
             self._fixed, self._data, self._offsets = None, data, offsets
 
     def _set_fixed(self, fixed):
-        """Hold the names of ``fixed`` (a numpy 'S' array of names without NUL), the smaller way."""
-        if len(fixed) * fixed.dtype.itemsize <= _unpadded_size(fixed) + (len(fixed) + 1) * 4:
+        """Hold the names of ``fixed`` (a numpy 'S' array of names without NUL), the smaller way (a few names
+        as they are: a photo's subset)."""
+        if len(fixed) <= 256 or len(fixed) * fixed.dtype.itemsize <= _unpadded_size(fixed) + (len(fixed) + 1) * 4:
             self._fixed, self._data, self._offsets = fixed, None, None
         else:
             self._set(*_unpadded(fixed))
@@ -122,6 +126,12 @@ class NameTable:
 
     def tolist(self):
         return list(self)
+
+    def decoded(self, codes):
+        """The names of entries ``codes`` (a few: a photo's), as a list of strings."""
+        if self._fixed is not None:
+            return [name.decode(*_UTF8) for name in self._fixed[codes].tolist()]
+        return [self[code] for code in codes.tolist()]
 
     def joined(self, separator=b"\0"):
         """The names' UTF-8 bytes joined by ``separator`` (``separator.join(name.encode() ...)``), made a block
@@ -650,8 +660,7 @@ class GcpSet:
     @property
     def ids(self):
         """The GCP id of each row."""
-        names = self._id_names
-        return [names[code] for code in self._columns["id"].tolist()]
+        return self._id_names.decoded(self._columns["id"])
 
     @property
     def map_xyz(self):
