@@ -103,7 +103,7 @@ def opk_jacobian_rad(world_to_camera, epsilon=1e-7):
     cos_phi2 = m[0, 0] ** 2 + m[0, 1] ** 2
     if cos_phi2 < _ANALYTIC_COS_PHI**2:
         return _opk_jacobian_by_differences(world_to_camera, epsilon)
-    dm = -np.einsum("ji,kjl,lm->kim", world_to_camera, _AXIS_GENERATORS, PATB_TO_CV)  # (delta k, 3, 3)
+    dm = -(world_to_camera.T @ _GENERATORS_TO_PATB)  # (delta k, 3, 3)
     cos_phi = math.sqrt(cos_phi2)
     d_omega = (m[1, 2] * dm[:, 2, 2] - m[2, 2] * dm[:, 1, 2]) / (m[1, 2] ** 2 + m[2, 2] ** 2)
     d_cos_phi = (m[0, 0] * dm[:, 0, 0] + m[0, 1] * dm[:, 0, 1]) / cos_phi
@@ -116,6 +116,8 @@ def opk_jacobian_rad(world_to_camera, epsilon=1e-7):
 _ANALYTIC_COS_PHI = 1e-4
 _AXIS_GENERATORS = np.array([[[0.0, 0, 0], [0, 0, -1], [0, 1, 0]], [[0, 0, 1], [0, 0, 0], [-1, 0, 0]],
                              [[0, -1, 0], [1, 0, 0], [0, 0, 0]]])  # [e_k]x for the three axes
+# [e_k]x PATB_TO_CV: one +-1 per column, so R^T times it is exact (as the sums over k, j, l it replaces).
+_GENERATORS_TO_PATB = _AXIS_GENERATORS @ PATB_TO_CV
 
 
 def _opk_jacobian_by_differences(world_to_camera, epsilon):

@@ -26,7 +26,7 @@ from ..rotation import best_rotation, rotate, rotvec_to_matrix
 from .adjustment import BLUNDER_ALPHA, GLOBAL_CONFIDENCE, SIGMA_FLOOR_PX, inverse_2x2
 from .inner_product import MAX_HALVINGS, RELATIVE_DECREASE, pair_residuals
 from .p3p import p3p
-from .refine import projection_jacobian
+from .refine import camera_pixels, projection_jacobian
 from .robust import (INITIAL_CUT, MAX_SAMPLES, SCORE_QUANTILE, SUPPORT_CUT, exhaustive, sample_blocks, sample_triples,
                      stop_sampling)
 
@@ -75,7 +75,8 @@ def inner_product_many(object_xyz, rays, starts, mask, max_iterations=200, toler
     points_a, points_b = object_xyz[:, first], object_xyz[:, second]
     cos_theta = np.einsum("pmi,pmi->pm", rays[:, first], rays[:, second])
     position = np.array(starts, dtype=float)
-    residual, jacobian = pair_residuals(position, points_a, points_b, cos_theta, weight)
+    points_sum = points_a + points_b
+    residual, jacobian = pair_residuals(position, points_a, points_b, cos_theta, weight, points_sum)
     cost = np.einsum("pm,pm->p", residual, residual)
     history = np.full((count, max_iterations + 1), np.nan)
     history[:, 0] = np.sum(np.abs(residual), axis=1) / pairs
@@ -85,11 +86,11 @@ def inner_product_many(object_xyz, rays, starts, mask, max_iterations=200, toler
     stop = np.full(count, _LIMIT)
     # The photos still iterating (``rows``) and their arrays, in one list so that they are compacted together.
     rows = np.arange(count)
-    state = [rows, position, residual, jacobian, cost, points_a, points_b, cos_theta, weight, pairs]
+    state = [rows, position, residual, jacobian, cost, points_a, points_b, cos_theta, weight, pairs, points_sum]
     halvings = 0.5 ** np.arange(1, MAX_HALVINGS)
     identity = np.eye(3)
     for iteration in range(1, max_iterations + 1):
-        rows, position, residual, jacobian, cost, points_a, points_b, cos_theta, weight, pairs = state
+        rows, position, residual, jacobian, cost, points_a, points_b, cos_theta, weight, pairs, points_sum = state
         if not rows.size:
             break
         normal = np.einsum("pmi,pmj->pij", jacobian, jacobian)
@@ -98,13 +99,13 @@ def inner_product_many(object_xyz, rays, starts, mask, max_iterations=200, toler
         if singular.any():
             final_position[rows[singular]], stop[rows[singular]] = position[singular], _SINGULAR
             state = [values[~singular] for values in state]
-            rows, position, residual, jacobian, cost, points_a, points_b, cos_theta, weight, pairs = state
+            rows, position, residual, jacobian, cost, points_a, points_b, cos_theta, weight, pairs, points_sum = state
             normal, trace = normal[~singular], trace[~singular]
             if not rows.size:
                 break
         step = _solve(normal + (1e-14 * trace)[:, None, None] * identity, -np.einsum("pmi,pm->pi", jacobian, residual))
         trial = position + step
-        trial_residual, trial_jacobian = pair_residuals(trial, points_a, points_b, cos_theta, weight)
+        trial_residual, trial_jacobian = pair_residuals(trial, points_a, points_b, cos_theta, weight, points_sum)
         trial_cost = np.einsum("pm,pm->p", trial_residual, trial_residual)
         unbounded = ~np.isfinite(cost)
         moved = (trial_cost <= cost) | unbounded
@@ -117,7 +118,7 @@ def inner_product_many(object_xyz, rays, starts, mask, max_iterations=200, toler
                 steps = step[pending] * factor
                 position_k = position[pending] + steps
                 residual_k, jacobian_k = pair_residuals(position_k, points_a[pending], points_b[pending],
-                                                         cos_theta[pending], weight[pending])
+                                                         cos_theta[pending], weight[pending], points_sum[pending])
                 cost_k = np.einsum("pm,pm->p", residual_k, residual_k)
                 accept = (cost_k <= cost[pending]) | unbounded[pending]
                 taken = pending[accept]
@@ -138,13 +139,15 @@ def inner_product_many(object_xyz, rays, starts, mask, max_iterations=200, toler
             trial, trial_residual, trial_jacobian = trial[moved], trial_residual[moved], trial_jacobian[moved]
             trial_cost = trial_cost[moved]
             points_a, points_b, cos_theta, weight = points_a[moved], points_b[moved], cos_theta[moved], weight[moved]
+            points_sum = points_sum[moved]
         decrease = (cost - trial_cost) / np.maximum(cost, 1e-300)
         iterations[rows] = iteration
         history[rows, iteration] = np.sum(np.abs(trial_residual), axis=1) / pairs
         step_length = np.sqrt(np.einsum("pi,pi->p", step, step))
         negligible = step_length <= tolerance * (1.0 + np.sqrt(np.einsum("pi,pi->p", trial, trial)))
         slow = ~negligible & (decrease < RELATIVE_DECREASE)
-        state = [rows, trial, trial_residual, trial_jacobian, trial_cost, points_a, points_b, cos_theta, weight, pairs]
+        state = [rows, trial, trial_residual, trial_jacobian, trial_cost, points_a, points_b, cos_theta, weight, pairs,
+                 points_sum]
         done = negligible | slow
         if done.any():
             final_position[rows[done]] = trial[done]
@@ -216,7 +219,7 @@ class FitMany:
 def project_many(object_xyz, camera, positions, rotations):
     """Pixels (P, n, 2) and camera-frame points (P, n, 3) of each photo's points at its pose."""
     camera_xyz = rotate(rotations, object_xyz - positions[:, None])
-    return camera.project(camera_xyz), camera_xyz
+    return camera_pixels(camera_xyz, camera), camera_xyz
 
 
 def in_front_many(camera_xyz, mask, depth):
@@ -422,7 +425,7 @@ def _block_squared_lengths(object_xyz, pixel_xy, camera, positions, rotations):
         components.append(value)
     x, y, z = components
     if camera.has_distortion:
-        projected = camera.project(np.stack([x, y, z], axis=-1))
+        projected = camera_pixels(np.stack([x, y, z], axis=-1), camera)
         lengths2 = np.sum((pixel_xy[:, None] - projected) ** 2, axis=-1)
     else:
         with np.errstate(divide="ignore", invalid="ignore"):

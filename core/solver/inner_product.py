@@ -57,10 +57,11 @@ def point_pairs(n, seed=0):
     return first, second
 
 
-def pair_residuals(position, points_a, points_b, cos_theta, weight=None):
+def pair_residuals(position, points_a, points_b, cos_theta, weight=None, points_sum=None):
     """F_ab at a camera position (3,): residuals (m,) and their Jacobian (m, 3); batched over leading axes
     too (positions (P, 3), points (P, m, 3), cosines (P, m)). ``weight`` (0 or 1 per pair, as the cosines)
-    multiplies both: a pair of weight 0 drops out of the normal equations."""
+    multiplies both: a pair of weight 0 drops out of the normal equations. ``points_sum`` is
+    ``points_a + points_b`` when the caller keeps it (the same for every iteration)."""
     position = np.asarray(position)[..., None, :]
     to_a = points_a - position
     to_b = points_b - position
@@ -68,13 +69,16 @@ def pair_residuals(position, points_a, points_b, cos_theta, weight=None):
     length_b = np.sqrt(np.einsum("...i,...i->...", to_b, to_b))
     residual = np.einsum("...i,...i->...", to_a, to_b) - length_a * length_b * cos_theta
     # dL_a/dC L_b = -(P_a - C) L_b / L_a; a camera exactly on a point contributes no gradient.
-    ratio_ba = np.divide(length_b, length_a, out=np.zeros(length_a.shape), where=length_a > 0)
-    ratio_ab = np.divide(length_a, length_b, out=np.zeros(length_b.shape), where=length_b > 0)
+    if length_a.all() and length_b.all():
+        ratio_ba, ratio_ab = length_b / length_a, length_a / length_b
+    else:
+        ratio_ba = np.divide(length_b, length_a, out=np.zeros(length_a.shape), where=length_a > 0)
+        ratio_ab = np.divide(length_a, length_b, out=np.zeros(length_b.shape), where=length_b > 0)
     # (2 C - (P_a + P_b)) + cos(theta) ((P_a - C) L_b / L_a + (P_b - C) L_a / L_b), in place.
     along = np.multiply(to_a, ratio_ba[..., None], out=to_a)
     along += np.multiply(to_b, ratio_ab[..., None], out=to_b)
     along *= cos_theta[..., None]
-    jacobian = 2 * position - (points_a + points_b)
+    jacobian = 2 * position - (points_a + points_b if points_sum is None else points_sum)
     jacobian += along
     if weight is not None:
         residual *= weight
@@ -113,7 +117,8 @@ def solve_position(object_xyz, rays, start, max_iterations=200, tolerance=1e-10,
 
 
 def _gauss_newton(position, object_xyz, points_a, points_b, cos_theta, max_iterations, tolerance):
-    residual, jacobian = pair_residuals(position, points_a, points_b, cos_theta)
+    points_sum = points_a + points_b
+    residual, jacobian = pair_residuals(position, points_a, points_b, cos_theta, points_sum=points_sum)
     cost = _sum_of_squares(residual)
     history = [_mean_abs(residual)]
     converged = False
@@ -132,7 +137,7 @@ def _gauss_newton(position, object_xyz, points_a, points_b, cos_theta, max_itera
             break
         for _ in range(MAX_HALVINGS):
             trial = position + step
-            trial_residual, trial_jacobian = pair_residuals(trial, points_a, points_b, cos_theta)
+            trial_residual, trial_jacobian = pair_residuals(trial, points_a, points_b, cos_theta, points_sum=points_sum)
             trial_cost = _sum_of_squares(trial_residual)
             if trial_cost <= cost or not math.isfinite(cost):
                 break
@@ -157,8 +162,7 @@ def _gauss_newton(position, object_xyz, points_a, points_b, cos_theta, max_itera
             stop = f"sum(F^2) fell by less than {RELATIVE_DECREASE:g} of itself in an iteration"
             break
     # A residual at rounding level is convergence too.
-    scale = np.mean(np.sum((object_xyz - position) ** 2, axis=1))
-    if not converged and history[-1] <= 1e-10 * scale:
+    if not converged and history[-1] <= 1e-10 * np.mean(np.sum((object_xyz - position) ** 2, axis=1)):
         converged, stop = True, "F at rounding level"
     return InnerProductSolution(position, history, iterations, bool(converged and np.all(np.isfinite(position))),
                                 stop)

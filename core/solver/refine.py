@@ -7,6 +7,7 @@ keeps each step a descent. With weights (per-GCP pixel sigmas, or ground sigmas 
 residuals are whitened by each GCP's cofactor (:func:`.adjustment.cofactors`), recomputed at each pose.
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,7 +40,20 @@ class PoseFit:
 def project_points(object_xyz, camera, position, world_to_camera):
     """Pixels (n, 2) of object points; NaN for points behind the camera. Also the camera-frame points."""
     camera_xyz = (object_xyz - position) @ world_to_camera.T
-    return camera.project(camera_xyz), camera_xyz
+    return camera_pixels(camera_xyz, camera), camera_xyz
+
+
+def camera_pixels(camera_xyz, camera):
+    """``camera.project(camera_xyz)``: pixels (..., 2) of camera-frame points (..., 3), NaN behind the camera.
+    Without distortion written out here, with the same arithmetic (x / z times the focal length plus the
+    principal point), as the solver's loops call it a few times per iteration."""
+    if camera.has_distortion:
+        return camera.project(camera_xyz)
+    z = camera_xyz[..., 2:3]
+    normalised = np.divide(camera_xyz[..., :2], z, out=np.full(camera_xyz.shape[:-1] + (2,), np.nan), where=z > 0)
+    normalised *= (camera.focal_px, camera.focal_y_px)
+    normalised += (camera.cx, camera.cy)
+    return normalised
 
 
 def projection_jacobian(camera_xyz, camera, world_to_camera):
@@ -154,7 +168,7 @@ def refine_pose(object_xyz, pixel_xy, camera, position, world_to_camera, fix_pos
             trial_projected, trial_camera_xyz = project_points(object_xyz, camera, trial_position, trial_rotation)
             trial_residual = pixel_xy - trial_projected
             trial_cost = _objective(trial_residual, whitening)
-            if np.isfinite(trial_cost) and trial_cost <= cost:
+            if math.isfinite(trial_cost) and trial_cost <= cost:
                 improved = True
                 break
             damping *= 10

@@ -287,7 +287,8 @@ def _fallback_starts(local_xyz):
     axes = _principal_axes(local_xyz)
     directions = np.concatenate([axes, -axes, (axes[0] + axes[2])[None], (axes[1] + axes[2])[None],
                                  -(axes[0] + axes[2])[None], -(axes[1] + axes[2])[None]])
-    return [d / np.linalg.norm(d) * distance for distance in (2.0, START_DISTANCE) for d in directions]
+    directions = directions / np.linalg.norm(directions, axis=1, keepdims=True)
+    return [d * distance for distance in (2.0, START_DISTANCE) for d in directions]
 
 
 @dataclass(frozen=True)
@@ -321,12 +322,12 @@ def _candidates_from_starts(local_xyz, pixel_xy, rays, camera, starts, options, 
     if len(local_xyz) > INNER_PRODUCT_POINTS:
         sample = np.sort(np.random.default_rng(0).choice(len(local_xyz), INNER_PRODUCT_POINTS, replace=False))
         pairs = point_pairs(INNER_PRODUCT_POINTS)
+    roots = [root for root, _ in earlier]
     for solution in solve_position(local_xyz[sample], rays[sample], np.array(starts), pairs=pairs,
                                    max_iterations=options.max_iterations):
         if not np.all(np.isfinite(solution.position)):
             continue
-        roots = [other.position for other, _, _ in found] + [root for root, _ in earlier]
-        if any(np.linalg.norm(solution.position - root) < 1e-3 for root in roots):
+        if roots and np.sqrt(np.min(np.sum((np.array(roots) - solution.position) ** 2, axis=1))) < 1e-3:
             continue  # the same root from another start (the refinement would take both to one pose)
         rotation = closed_form_attitude(solution.position, local_xyz[sample], rays[sample])
         if options.attitude == "collinearity":
@@ -338,6 +339,7 @@ def _candidates_from_starts(local_xyz, pixel_xy, rays, camera, starts, options, 
         if not _in_front(camera_xyz):
             continue  # a point behind the camera, or the camera on a point
         found.append((solution, rotation, float(np.sum((pixel_xy - projected) ** 2))))
+        roots.append(solution.position)
     if not found:
         return []
     # A mirror root fits the image much worse before refinement; refining it is wasted work.

@@ -26,7 +26,7 @@ import numpy as np
 from ..errors import NoValidSolutionError
 from .adjustment import SIGMA_FLOOR_PX, assess, cofactors
 from .p3p import p3p
-from .refine import project_points, projection_jacobian, refine_pose
+from .refine import camera_pixels, project_points, projection_jacobian, refine_pose
 
 CHI2_2DOF_999 = 3.717  # sqrt of the 99.9 % quantile of chi-square with 2 degrees of freedom
 INITIAL_CUT = CHI2_2DOF_999  # in robust sigmas: what the consensus leaves out of the first fit
@@ -56,7 +56,7 @@ def sample_triples(n, count, rng):
 def residual_lengths(object_xyz, pixel_xy, camera, positions, rotations):
     """Reprojection error length (k, n) of each pose on each point; inf behind the camera."""
     camera_xyz = np.einsum("kij,knj->kni", rotations, object_xyz[None] - positions[:, None])
-    projected = camera.project(camera_xyz)
+    projected = camera_pixels(camera_xyz, camera)
     lengths = np.linalg.norm(pixel_xy[None] - projected, axis=2)
     return np.where(np.isfinite(lengths), lengths, np.inf)
 
