@@ -24,7 +24,7 @@ from scipy.special import chdtri, fdtri
 
 from ..rotation import best_rotation, rotate, rotvec_to_matrix
 from .adjustment import BLUNDER_ALPHA, GLOBAL_CONFIDENCE, SIGMA_FLOOR_PX, inverse_2x2
-from .inner_product import MAX_HALVINGS, RELATIVE_DECREASE, pair_residuals
+from .inner_product import MAX_HALVINGS, RELATIVE_DECREASE, pair_residuals, pair_residuals_only
 from .p3p import p3p
 from .refine import camera_pixels, projection_jacobian
 from .robust import (INITIAL_CUT, MAX_SAMPLES, SCORE_QUANTILE, SUPPORT_CUT, exhaustive, sample_blocks, sample_triples,
@@ -51,6 +51,9 @@ def _solve(matrices, vectors):
 
 
 # --- the inner-product condition ----------------------------------------------------------------------------
+
+# Halvings of a rising step tried in one block (of the 1-in-2 to 1-in-16 steps, most photos take one).
+HALVINGS_AT_ONCE = 4
 
 @dataclass
 class InnerProductMany:
@@ -87,7 +90,7 @@ def inner_product_many(object_xyz, rays, starts, mask, max_iterations=200, toler
     # The photos still iterating (``rows``) and their arrays, in one list so that they are compacted together.
     rows = np.arange(count)
     state = [rows, position, residual, jacobian, cost, points_a, points_b, cos_theta, weight, pairs, points_sum]
-    halvings = 0.5 ** np.arange(1, MAX_HALVINGS)
+    halvings = np.split(0.5 ** np.arange(1, MAX_HALVINGS), [HALVINGS_AT_ONCE])  # the first few, then the rest
     identity = np.eye(3)
     for iteration in range(1, max_iterations + 1):
         rows, position, residual, jacobian, cost, points_a, points_b, cos_theta, weight, pairs, points_sum = state
@@ -110,23 +113,29 @@ def inner_product_many(object_xyz, rays, starts, mask, max_iterations=200, toler
         unbounded = ~np.isfinite(cost)
         moved = (trial_cost <= cost) | unbounded
         if not moved.all():
-            # The full step rose: those photos' steps halved, one halving at a time for the photos not yet
-            # descending, the first that descends taken, as the single-photo loop takes it (most descend at
-            # the first or second halving; the remaining halvings are never computed).
+            # The full step rose: those photos' steps halved, the first halving that descends taken, as the
+            # single-photo loop takes it (most descend at the first or second halving; the halvings beyond the
+            # first block are computed only for the photos still rising).
             pending = np.flatnonzero(~moved)
-            for factor in halvings:
-                steps = step[pending] * factor
-                position_k = position[pending] + steps
-                residual_k, jacobian_k = pair_residuals(position_k, points_a[pending], points_b[pending],
-                                                         cos_theta[pending], weight[pending], points_sum[pending])
-                cost_k = np.einsum("pm,pm->p", residual_k, residual_k)
-                accept = (cost_k <= cost[pending]) | unbounded[pending]
-                taken = pending[accept]
-                step[taken], trial[taken] = steps[accept], position_k[accept]
-                trial_residual[taken], trial_jacobian[taken] = residual_k[accept], jacobian_k[accept]
-                trial_cost[taken] = cost_k[accept]
-                moved[taken] = True
-                pending = pending[~accept]
+            for factors in halvings:
+                # A block of halvings at once, residuals only (each photo takes its first that descends; the
+                # Jacobian only at the one taken): one call where the photos that rise take two or three.
+                steps = step[pending][:, None, :] * factors[:, None]  # (pending, halvings, 3)
+                position_k = position[pending][:, None, :] + steps
+                residual_k = pair_residuals_only(position_k, points_a[pending][:, None], points_b[pending][:, None],
+                                                 cos_theta[pending][:, None], weight[pending][:, None])
+                cost_k = np.einsum("phm,phm->ph", residual_k, residual_k)
+                descends = (cost_k <= cost[pending][:, None]) | unbounded[pending][:, None]
+                accept = descends.any(axis=1)
+                if accept.any():
+                    taken, first = pending[accept], np.argmax(descends[accept], axis=1)
+                    step[taken], trial[taken] = steps[accept, first], position_k[accept, first]
+                    trial_residual[taken], trial_jacobian[taken] = pair_residuals(
+                        trial[taken], points_a[taken], points_b[taken], cos_theta[taken], weight[taken],
+                        points_sum[taken])
+                    trial_cost[taken] = cost_k[accept, first]
+                    moved[taken] = True
+                    pending = pending[~accept]
                 if not pending.size:
                     break
         if not moved.all():

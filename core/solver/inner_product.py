@@ -86,6 +86,19 @@ def pair_residuals(position, points_a, points_b, cos_theta, weight=None, points_
     return residual, jacobian
 
 
+def pair_residuals_only(position, points_a, points_b, cos_theta, weight=None):
+    """The residuals of :func:`pair_residuals` without the Jacobian (the same arithmetic), for trial steps."""
+    position = np.asarray(position)[..., None, :]
+    to_a = points_a - position
+    to_b = points_b - position
+    length_a = np.sqrt(np.einsum("...i,...i->...", to_a, to_a))
+    length_b = np.sqrt(np.einsum("...i,...i->...", to_b, to_b))
+    residual = np.einsum("...i,...i->...", to_a, to_b) - length_a * length_b * cos_theta
+    if weight is not None:
+        residual *= weight
+    return residual
+
+
 def solve_position(object_xyz, rays, start, max_iterations=200, tolerance=1e-10, pairs=None):
     """Gauss-Newton on the inner-product condition from ``start``; returns an InnerProductSolution.
 
