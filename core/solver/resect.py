@@ -35,7 +35,7 @@ from . import plausibility
 from .adjustment import BLUNDER_ALPHA, GLOBAL_CONFIDENCE, truncation_factor
 from .inner_product import point_pairs, solve_position
 from .p3p import p3p
-from .refine import project_points, refine_pose
+from .refine import camera_pixels, project_points, refine_pose
 from .robust import MIN_POINTS, assess_all, consensus, snoop
 from ..rotation import opk_jacobian_rad, opk_to_world_to_camera, world_to_camera_to_opk
 
@@ -323,22 +323,21 @@ def _candidates_from_starts(local_xyz, pixel_xy, rays, camera, starts, options, 
         sample = np.sort(np.random.default_rng(0).choice(len(local_xyz), INNER_PRODUCT_POINTS, replace=False))
         pairs = point_pairs(INNER_PRODUCT_POINTS)
     roots = [root for root, _ in earlier]
-    for solution in solve_position(local_xyz[sample], rays[sample], np.array(starts), pairs=pairs,
-                                   max_iterations=options.max_iterations):
+    solutions = solve_position(local_xyz[sample], rays[sample], np.array(starts), pairs=pairs,
+                               max_iterations=options.max_iterations)
+    if options.attitude == "closed-form" and len(solutions) > 1:
+        # Many starts (few GCPs): every root's attitude, projection and initial fit as arrays over the roots.
+        poses = _closed_form_poses(local_xyz, pixel_xy, rays, camera, [s.position for s in solutions], sample)
+    else:
+        poses = (_pose_of_root(local_xyz, pixel_xy, rays, camera, s.position, sample, options) for s in solutions)
+    for solution, (rotation, in_front, cost) in zip(solutions, poses):
         if not np.all(np.isfinite(solution.position)):
             continue
         if roots and np.sqrt(np.min(np.sum((np.array(roots) - solution.position) ** 2, axis=1))) < 1e-3:
             continue  # the same root from another start (the refinement would take both to one pose)
-        rotation = closed_form_attitude(solution.position, local_xyz[sample], rays[sample])
-        if options.attitude == "collinearity":
-            initial = opk_to_world_to_camera(options.initial_opk_deg if options.initial_opk_deg is not None
-                                             else (0.0, 0.0, 0.0))
-            rotation = collinearity_attitude(solution.position, local_xyz[sample], pixel_xy[sample], camera, initial,
-                                             max_iterations=options.max_iterations)
-        projected, camera_xyz = project_points(local_xyz, camera, solution.position, rotation)
-        if not _in_front(camera_xyz):
+        if not in_front:
             continue  # a point behind the camera, or the camera on a point
-        found.append((solution, rotation, float(np.sum((pixel_xy - projected) ** 2))))
+        found.append((solution, rotation, cost))
         roots.append(solution.position)
     if not found:
         return []
@@ -356,6 +355,38 @@ def _candidates_from_starts(local_xyz, pixel_xy, rays, camera, starts, options, 
             candidates.append(_Candidate(fit, solution.history, solution.iterations, solution.converged,
                                          solution.stop))
     return candidates
+
+
+def _pose_of_root(local_xyz, pixel_xy, rays, camera, position, sample, options):
+    """(world_to_camera, every point in front, initial squared pixel error) at an inner-product root; the
+    rotation is None for a root that is not finite."""
+    if not np.all(np.isfinite(position)):
+        return None, False, np.inf
+    rotation = closed_form_attitude(position, local_xyz[sample], rays[sample])
+    if options.attitude == "collinearity":
+        initial = opk_to_world_to_camera(options.initial_opk_deg if options.initial_opk_deg is not None
+                                         else (0.0, 0.0, 0.0))
+        rotation = collinearity_attitude(position, local_xyz[sample], pixel_xy[sample], camera, initial,
+                                         max_iterations=options.max_iterations)
+    projected, camera_xyz = project_points(local_xyz, camera, position, rotation)
+    return rotation, _in_front(camera_xyz), float(np.sum((pixel_xy - projected) ** 2))
+
+
+def _closed_form_poses(local_xyz, pixel_xy, rays, camera, positions, sample):
+    """:func:`_pose_of_root` of several roots with the closed-form attitude, as arrays over the roots."""
+    positions = np.array(positions)
+    finite = np.all(np.isfinite(positions), axis=1)
+    poses = [(None, False, np.inf)] * len(positions)
+    if not finite.any():
+        return poses
+    rows = np.flatnonzero(finite)
+    rotations = closed_form_attitude(positions[rows][:, None], local_xyz[sample], rays[sample])
+    camera_xyz = (local_xyz - positions[rows][:, None]) @ np.swapaxes(rotations, -1, -2)
+    in_front = np.all(camera_xyz[..., 2] > MIN_DEPTH, axis=1)
+    costs = np.sum((pixel_xy - camera_pixels(camera_xyz, camera)) ** 2, axis=(1, 2))
+    for k, row in enumerate(rows):
+        poses[row] = (rotations[k], bool(in_front[k]), float(costs[k]))
+    return poses
 
 
 def _in_front(camera_xyz):
