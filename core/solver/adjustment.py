@@ -132,7 +132,10 @@ def assess(jacobian, residuals_px, cofactor, fitted, object_sigma=None, alpha=BL
     matrix, weighted squares and number join the fit's."""
     n = len(residuals_px)
     fitted = np.asarray(fitted, dtype=bool)
-    finite = np.all(np.isfinite(residuals_px), axis=1) & np.all(np.isfinite(jacobian), axis=(1, 2))
+    if np.isfinite(residuals_px).all() and np.isfinite(jacobian).all():
+        finite = np.ones(n, dtype=bool)  # the usual case, without the reductions per row
+    else:
+        finite = np.all(np.isfinite(residuals_px), axis=1) & np.all(np.isfinite(jacobian), axis=(1, 2))
     weight = inverse_2x2(cofactor)
     use = fitted & finite
     rows = slice(None) if use.all() else use  # the GCPs fitted and finite (most often all of them)
@@ -156,8 +159,11 @@ def assess(jacobian, residuals_px, cofactor, fitted, object_sigma=None, alpha=BL
     if prior is not None:
         omega, dof = omega + prior[1], dof + prior[2]
     variance_factor = omega / dof if dof > 0 else float("nan")
-    redundancy = np.full(n, np.nan)
-    redundancy[rows] = np.einsum("nab,nba->n", residual_cofactor[rows], weight[rows]) / 2.0
+    if isinstance(rows, slice):
+        redundancy = np.einsum("nab,nba->n", residual_cofactor, weight) / 2.0
+    else:
+        redundancy = np.full(n, np.nan)
+        redundancy[rows] = np.einsum("nab,nba->n", residual_cofactor[rows], weight[rows]) / 2.0
     # Variance factor without GCP i: Omega - q_i over dof - 2 for a fitted GCP; the fit itself for one left out.
     deleted_dof = np.where(fitted, dof - 2, dof)
     deleted_omega = np.where(fitted, omega - q, omega)

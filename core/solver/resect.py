@@ -15,6 +15,7 @@ are as well conditioned as small ones):
 5. With ``robust=True``, consensus over three-point samples first flags the blunders (:mod:`.robust`).
 """
 
+import math
 from dataclasses import dataclass, field, replace
 from typing import List, Optional
 
@@ -576,10 +577,13 @@ def _solve_problem(problem, camera, robust, threshold_px, seed, max_iterations):
         if snooping:
             threshold = None
 
-    subset = replace(options, pixel_sigma=_rows(options.pixel_sigma, inliers),
-                     object_sigma=_rows(options.object_sigma, inliers))
-    fit, chosen = _solve(local_xyz[inliers], pixel_xy[inliers], rays[inliers], camera, hint, subset,
-                         consensus_pose)
+    if inliers.all():
+        fit, chosen = _solve(local_xyz, pixel_xy, rays, camera, hint, options, consensus_pose)
+    else:
+        subset = replace(options, pixel_sigma=_rows(options.pixel_sigma, inliers),
+                         object_sigma=_rows(options.object_sigma, inliers))
+        fit, chosen = _solve(local_xyz[inliers], pixel_xy[inliers], rays[inliers], camera, hint, subset,
+                             consensus_pose)
     if snooping:
         fit, inliers, residuals, adjustment = snoop(local_xyz, pixel_xy, camera, fit, inliers, weights,
                                                     max_iterations, (options.pixel_sigma, options.object_sigma))
@@ -601,6 +605,10 @@ def _conclude(fit, chosen, frame, residuals, inliers, threshold, ids, warnings, 
 
 def _weights(pixel_sigma_px, object_sigma, n, scale):
     """Per-GCP pixel sigmas (n,) and ground sigmas in the local frame's unit ((n, 3) or None), checked."""
+    if isinstance(pixel_sigma_px, (int, float)) and math.isfinite(pixel_sigma_px) and pixel_sigma_px > 0:
+        pixel_sigma = np.full(n, float(pixel_sigma_px))  # one sigma for every GCP (the default)
+        if object_sigma is None:
+            return pixel_sigma, None
     pixel_sigma = np.asarray(pixel_sigma_px, dtype=float)
     if pixel_sigma.ndim > 1 or pixel_sigma.size not in (1, n) or not np.all(np.isfinite(pixel_sigma) & (pixel_sigma > 0)):
         raise InputError(f"pixel_sigma_px must be one positive number of pixels or one per GCP ({n}), "
@@ -651,6 +659,8 @@ def _flagged(adjustment, inliers, ids, warnings, tested):
 def _decisions(adjustment, inliers, tested):
     """Each GCP's decision: "blunder" (left out), "not tested", "suspect" (fails the test) or "inlier"."""
     tested = np.isfinite(adjustment.test_value) if tested else np.zeros(len(inliers), bool)
+    if inliers.all() and tested.all() and not adjustment.failing.any():
+        return ["inlier"] * len(inliers)  # the usual case, without the arrays of strings
     decisions = np.where(~inliers, "blunder", np.where(~tested, "not tested",
                                                        np.where(adjustment.failing, "suspect", "inlier")))
     return decisions.tolist()
@@ -722,7 +732,7 @@ def _result(fit, chosen, frame, residuals, inliers, threshold, ids, warnings, ad
         # Testing cut the tail of the good residuals: undo the bias low of the variance factor.
         adjustment.variance_factor /= truncation
     covariance, rotation_std, basis = _covariance(fit, adjustment, frame.scale)
-    rmse_px = float(np.sqrt(np.mean(np.sum(residuals[inliers] ** 2, axis=1))))
+    rmse_px = float(np.sqrt(np.mean(np.sum((residuals if inliers.all() else residuals[inliers]) ** 2, axis=1))))
     position = frame.from_local(fit.position)
     opk_deg = world_to_camera_to_opk(fit.world_to_camera)
     pixel_sigma, object_sigma = weights
