@@ -99,17 +99,20 @@ def opk_jacobian_rad(world_to_camera, epsilon=1e-7):
     Near phi = +-90 degrees (gimbal lock), where those denominators vanish, central differences of the
     conversion (step ``epsilon``) as before."""
     world_to_camera = np.asarray(world_to_camera, dtype=float)
-    m = (PATB_TO_CV @ world_to_camera).T
-    cos_phi2 = m[0, 0] ** 2 + m[0, 1] ** 2
+    (m00, m01, m02), (_, _, m12), (_, _, m22) = (PATB_TO_CV @ world_to_camera).T.tolist()
+    cos_phi2 = m00**2 + m01**2
     if cos_phi2 < _ANALYTIC_COS_PHI**2:
         return _opk_jacobian_by_differences(world_to_camera, epsilon)
-    dm = -(world_to_camera.T @ _GENERATORS_TO_PATB)  # (delta k, 3, 3)
+    # In Python floats, one delta_k at a time: nine values, where numpy's fixed cost per operation would dominate.
     cos_phi = math.sqrt(cos_phi2)
-    d_omega = (m[1, 2] * dm[:, 2, 2] - m[2, 2] * dm[:, 1, 2]) / (m[1, 2] ** 2 + m[2, 2] ** 2)
-    d_cos_phi = (m[0, 0] * dm[:, 0, 0] + m[0, 1] * dm[:, 0, 1]) / cos_phi
-    d_phi = (cos_phi * dm[:, 0, 2] - m[0, 2] * d_cos_phi) / (m[0, 2] ** 2 + cos_phi2)
-    d_kappa = (m[0, 1] * dm[:, 0, 0] - m[0, 0] * dm[:, 0, 1]) / cos_phi2
-    return np.stack([d_omega, d_phi, d_kappa])
+    omega_scale, phi_scale = m12**2 + m22**2, m02**2 + cos_phi2
+    columns = []
+    for dm in (-(world_to_camera.T @ _GENERATORS_TO_PATB)).tolist():  # dM/d(delta_k), (3, 3) each
+        d_cos_phi = (m00 * dm[0][0] + m01 * dm[0][1]) / cos_phi
+        columns.append(((m12 * dm[2][2] - m22 * dm[1][2]) / omega_scale,
+                        (cos_phi * dm[0][2] - m02 * d_cos_phi) / phi_scale,
+                        (m01 * dm[0][0] - m00 * dm[0][1]) / cos_phi2))
+    return np.array(columns).T
 
 
 # Below this cos(phi) the OPK Jacobian is taken by differences (the analytic one divides by cos(phi)^2).

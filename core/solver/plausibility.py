@@ -13,6 +13,7 @@ users need that pose (the warning says the camera model or the control is wrong)
 """
 
 from dataclasses import replace
+from functools import lru_cache
 
 import numpy as np
 from scipy.optimize import minimize_scalar
@@ -77,7 +78,13 @@ def worth_diagnosing(result):
 
 
 def _diagnosis_bound(dof, global_bound):
-    return max(float(chdtri(dof, DIAGNOSIS_ALPHA)) / dof, global_bound)
+    return max(_chi2_bound(int(dof)), global_bound)
+
+
+@lru_cache(maxsize=4096)
+def _chi2_bound(dof):
+    """The variance factor's bound at :data:`DIAGNOSIS_ALPHA` (one-sided), kept per degree of freedom."""
+    return float(chdtri(dof, DIAGNOSIS_ALPHA)) / dof
 
 
 def misfit_text(result):

@@ -412,7 +412,7 @@ def _covariance(fit, adjustment, scale):
         # The residuals do not fit the a-priori sigmas: the honest spread is the one the data show.
         local_covariance = local_covariance * adjustment.variance_factor
         basis = "a posteriori"
-    rotation_std = np.sqrt(np.clip(np.diag(local_covariance)[3:], 0.0, None))
+    rotation_std = np.sqrt(np.maximum(local_covariance.diagonal()[3:], 0.0))
     transform = np.diag([scale, scale, scale, 0.0, 0.0, 0.0])
     transform[3:, 3:] = opk_jacobian_rad(fit.world_to_camera)
     return transform @ local_covariance @ transform.T, rotation_std, basis
