@@ -62,12 +62,7 @@ def pair_residuals(position, points_a, points_b, cos_theta, weight=None, points_
     too (positions (P, 3), points (P, m, 3), cosines (P, m)). ``weight`` (0 or 1 per pair, as the cosines)
     multiplies both: a pair of weight 0 drops out of the normal equations. ``points_sum`` is
     ``points_a + points_b`` when the caller keeps it (the same for every iteration)."""
-    position = np.asarray(position)[..., None, :]
-    to_a = points_a - position
-    to_b = points_b - position
-    length_a = np.sqrt(np.einsum("...i,...i->...", to_a, to_a))
-    length_b = np.sqrt(np.einsum("...i,...i->...", to_b, to_b))
-    residual = np.einsum("...i,...i->...", to_a, to_b) - length_a * length_b * cos_theta
+    position, to_a, to_b, length_a, length_b, residual = _pair_geometry(position, points_a, points_b, cos_theta)
     # dL_a/dC L_b = -(P_a - C) L_b / L_a; a camera exactly on a point contributes no gradient.
     if length_a.all() and length_b.all():
         ratio_ba, ratio_ab = length_b / length_a, length_a / length_b
@@ -88,15 +83,21 @@ def pair_residuals(position, points_a, points_b, cos_theta, weight=None, points_
 
 def pair_residuals_only(position, points_a, points_b, cos_theta, weight=None):
     """The residuals of :func:`pair_residuals` without the Jacobian (the same arithmetic), for trial steps."""
+    residual = _pair_geometry(position, points_a, points_b, cos_theta)[-1]
+    if weight is not None:
+        residual *= weight
+    return residual
+
+
+def _pair_geometry(position, points_a, points_b, cos_theta):
+    """(position (..., 1, 3), P_a - C, P_b - C, L_a, L_b, F_ab) at a camera position."""
     position = np.asarray(position)[..., None, :]
     to_a = points_a - position
     to_b = points_b - position
     length_a = np.sqrt(np.einsum("...i,...i->...", to_a, to_a))
     length_b = np.sqrt(np.einsum("...i,...i->...", to_b, to_b))
     residual = np.einsum("...i,...i->...", to_a, to_b) - length_a * length_b * cos_theta
-    if weight is not None:
-        residual *= weight
-    return residual
+    return position, to_a, to_b, length_a, length_b, residual
 
 
 def solve_position(object_xyz, rays, start, max_iterations=200, tolerance=1e-10, pairs=None):
