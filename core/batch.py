@@ -36,7 +36,7 @@ import struct
 import uuid
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import List, Optional
+from typing import List, NamedTuple, Optional
 
 import numpy as np
 
@@ -44,8 +44,8 @@ from .camera import Camera
 from .errors import AmbiguousPoseError, InputError, ResectionError
 from .gcp import GcpSet, image_key
 from .io.files import (
-    make_folder, refuse_inputs_as_outputs, remove_quietly, remove_stale_temporaries, write_all_or_nothing,
-    write_text_atomic,
+    make_folder, refuse_inputs_as_outputs, remove_quietly, remove_stale_temporaries, temporary_path,
+    write_all_or_nothing, write_text_atomic,
 )
 from .io.json_text import to_json
 
@@ -206,12 +206,19 @@ def chunk_size(photos):
     return max(1, min(CHUNK_PHOTOS, photos // MIN_CHUNKS))
 
 
-def orient_chunk(jobs, options, run=None):
+def orient_chunk(jobs, options, run=None, reports=None):
     """Orient a chunk of photos together: ``jobs`` are (image, GCPs of that photo, camera); returns their
-    :class:`PhotoOutcome` in order (never raises for a bad photo). A module-level function so that process
-    pools and dask workers can unpickle it. ``run`` (ignored) names the batch: dask keys a task by its
-    arguments, and a rerun's chunk must not be taken for the same chunk of a run just cancelled, whose
-    cancellation the scheduler may still be carrying out."""
+    :class:`PhotoOutcome` in order (never raises for a bad photo), or with ``reports`` (a
+    :class:`ChunkReports`) a :class:`WrittenChunk` of them, their reports written into the report folder
+    where this process sees it. A module-level function so that process pools and dask workers can unpickle
+    it. ``run`` (ignored) names the batch: dask keys a task by its arguments, and a rerun's chunk must not be
+    taken for the same chunk of a run just cancelled, whose cancellation the scheduler may still be carrying
+    out."""
+    outcomes = _orient_chunk(jobs, options)
+    return outcomes if reports is None else reports.write(outcomes)
+
+
+def _orient_chunk(jobs, options):
     from .orient import orient_many
 
     try:
@@ -236,7 +243,7 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
                  gcp_sigma_z=None, check_points=None, height_unit=None, calibrate=None, shared_camera=False,
                  priors=None, photo_files=None, camera_position=None, position_std=None, attitude_deg=None,
                  attitude_std_deg=None, fiducials=None, report_folder=None, opk_table=None, keep_reports=True,
-                 failures=None, finish_cancelled=False, input_files=None, resumed=None):
+                 failures=None, finish_cancelled=False, input_files=None, resumed=None, progress_reports=True):
     """Orient each photo of a (multi-photo) GCP list.
 
     ``gcp_path_or_set``: a GCP file or a :class:`GcpSet`. ``camera``: one :class:`Camera` for every photo, or
@@ -332,7 +339,7 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
     finished = {}
 
     def record(outcome):
-        if shared is not None and outcome.ok:
+        if shared is not None and outcome.ok and outcome.report_file is None:  # not written by its worker
             outcome.report["camera"].update(shared.block())
         whole = outcome
         if stream is not None:
@@ -367,19 +374,33 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
 
     todo = (jobs for jobs in (chunk_jobs(chunk) for chunk in chunks
                               if not all(image in finished for image in chunk)) if jobs)
+    reports = None
+    if stream is not None:
+        camera_block = shared.block() if shared is not None else None
+        send_reports = progress is not None and progress_reports
+
+        def reports(jobs):
+            return stream.chunk_reports([image for image, _, _ in jobs], camera_block, send_reports)
+
+    def record_chunk(done):
+        if isinstance(done, WrittenChunk):
+            stream.note_crs(done.crs_wkt)
+            done = done.outcomes
+        for outcome in done:
+            record(outcome)
+
     try:
         if executor is None:
             for jobs in todo:
                 if stop():
                     batch.cancelled = True
                     break
-                for outcome in orient_chunk(jobs, options):
-                    record(outcome)
+                record_chunk(orient_chunk(jobs, options, None, reports and reports(jobs)))
         else:
-            _run_on_executor(executor, todo, options, record, stop, batch)
+            _run_on_executor(executor, todo, options, record_chunk, stop, batch, reports, stream)
     finally:
         if stream is not None:
-            stream.journal.close()  # cancelled or failed too: a rerun resumes from what it holds
+            stream.close()  # cancelled or failed too: a rerun resumes from what the journal holds
     batch.outcomes = [finished[image] for image in images if image in finished]
     finished.clear()  # the outcomes are the result's now: the index of them is let go
     batch.shared_camera = shared
@@ -439,7 +460,13 @@ def chunks_in_flight(executor):
     return max(MIN_IN_FLIGHT, 2 * int(workers or 0) + 2)
 
 
-def _run_on_executor(executor, todo, options, record, stop, batch):
+def _run_on_executor(executor, todo, options, record_chunk, stop, batch, reports=None, stream=None):
+    """Run the chunks of ``todo`` on ``executor``, :func:`chunks_in_flight` at a time, handing each chunk's
+    result to ``record_chunk`` as it finishes. On a cancel the chunks not started are cancelled; with a
+    report folder (``stream``) its probe is taken away first, and the chunks that could not be cancelled
+    (running) are waited for and recorded, so that no worker writes a report after the batch ends (a dask
+    future cancels whatever its state: a task already running then finds the probe gone and writes no
+    further photo)."""
     done = queue.Queue()
     futures = {}
     window = chunks_in_flight(executor)
@@ -449,18 +476,37 @@ def _run_on_executor(executor, todo, options, record, stop, batch):
         jobs = next(todo, None)
         if jobs is None:
             return False
-        future = executor.submit(orient_chunk, jobs, options, run)
+        if reports is None:
+            future = executor.submit(orient_chunk, jobs, options, run)
+        else:
+            future = executor.submit(orient_chunk, jobs, options, run, reports(jobs))
         futures[future] = [image for image, _, _ in jobs]
         future.add_done_callback(done.put)
         return True
+
+    def collect(future):
+        images = futures.pop(future)
+        try:
+            result = future.result()
+        except Exception as error:  # the worker itself died, or the future was cancelled elsewhere
+            result = [PhotoOutcome(image, error=f"{type(error).__name__}: {error}", error_type=type(error).__name__)
+                      for image in images]
+        record_chunk(result)
 
     while len(futures) < window and submit_next():
         pass
     while futures:
         if stop():
             batch.cancelled = True
-            for future in futures:
-                future.cancel()
+            if stream is None:
+                for future in futures:
+                    future.cancel()
+                return
+            stream.withdraw_probe()
+            for future in list(futures):
+                # Finished (its reports written), or running (concurrent.futures cannot stop it): recorded.
+                if future.done() or future.cancel() is False:
+                    collect(future)
             return
         try:
             future = done.get(timeout=_POLL_SECONDS)
@@ -468,14 +514,7 @@ def _run_on_executor(executor, todo, options, record, stop, batch):
             continue
         if future not in futures:
             continue
-        images = futures.pop(future)
-        try:
-            outcomes = future.result()
-        except Exception as error:  # the worker itself died, or the future was cancelled elsewhere
-            outcomes = [PhotoOutcome(image, error=f"{type(error).__name__}: {error}", error_type=type(error).__name__)
-                        for image in images]
-        for outcome in outcomes:
-            record(outcome)
+        collect(future)
         submit_next()
 
 
@@ -635,17 +674,74 @@ def _file_stamp(path, content=True):
         return f"unreadable {error}"
 
 
+class WrittenChunk(NamedTuple):
+    """What :func:`orient_chunk` gives back with a :class:`ChunkReports`: the chunk's outcomes in order (an
+    outcome with ``report_file`` has its reports in the folder already; one without is for the main process to
+    write) and the WKT of the reports' CRS (None when none was written, or without a CRS)."""
+
+    outcomes: list
+    crs_wkt: Optional[str]
+
+
+@dataclass(frozen=True)
+class ChunkReports:
+    """How the process that orients a chunk writes its photos' reports into the run's report folder.
+
+    ``folder``: the folder as the batch names it; ``probe``: the name of a file the run keeps there while it
+    runs (:meth:`ReportStream.close`). A process that does not see the probe (a cluster's worker on a machine
+    without the folder, or one still running after the batch was cancelled) writes nothing and sends its
+    photos' whole reports back, for the main process to write; one that sees it writes each photo's
+    ``<stem>.json`` and ``<stem>.html`` (``stems``: {photo: stem}) and sends back a lean outcome, or the
+    whole report with ``send_reports`` (for a ``progress`` that wants it). ``camera_block``: the shared
+    camera's block, put into each report first."""
+
+    folder: str
+    probe: str
+    stems: dict
+    camera_block: Optional[dict] = None
+    send_reports: bool = True
+
+    def write(self, outcomes):
+        from .products.html_report import cached_templates
+
+        probe = os.path.join(self.folder, self.probe)
+        written, crs_wkt = [], None
+        for outcome in outcomes:
+            # Asked per photo: a cancelled run takes its probe away, and its workers stop writing then.
+            if outcome.report is None or not os.path.exists(probe):
+                written.append(outcome)
+                continue
+            report = outcome.report
+            if self.camera_block is not None:
+                report["camera"].update(self.camera_block)
+            stem = self.stems[outcome.image]
+            write_report_files(os.path.join(self.folder, stem), report, cached_templates())
+            crs_wkt = crs_wkt or (report.get("crs") or {}).get("wkt")
+            written.append(PhotoOutcome(outcome.image, report=report if self.send_reports else LeanReport(report),
+                                        report_file=stem + ".json"))
+        return WrittenChunk(written, crs_wkt)
+
+
+def write_report_files(stem_path, report, templates):
+    """``<stem_path>.json`` and ``<stem_path>.html`` of one photo's report, each whole or not at all (a
+    temporary file, then a rename; its folder is not searched for stale temporaries)."""
+    from .products.html_report import render
+
+    write_text_atomic(stem_path + ".json", to_json(report), overwrite=True, clean_folder=False)
+    write_text_atomic(stem_path + ".html", render(report, templates), overwrite=True, clean_folder=False)
+
+
 class ReportStream:
     """A report folder written as photos finish, with the journal that lets a rerun resume (see the module's
     docstring)."""
 
     def __init__(self, folder, images, fingerprint, inputs=(), opk_table=None):
-        from .products.html_report import load_templates
+        from .products.html_report import cached_templates
 
         self.folder = os.fspath(folder)
         make_folder(self.folder)
         remove_stale_temporaries(self.folder)  # once: the reports below are written without searching again
-        self.templates = load_templates()
+        self.templates = cached_templates()
         self.fingerprint = fingerprint
         self.crs_wkt = None
         self.stems = {}
@@ -664,6 +760,24 @@ class ReportStream:
             self._previous = _previous_reports(self.folder, os.path.join(self.folder, "summary.csv"))
             self._start_journal()
         self.journal = open(self.journal_path, "a", encoding="utf-8", newline="\n")
+        # Named as a temporary of this process: a killed run's probe goes with its other temporaries.
+        self.probe_path = str(temporary_path(self.journal_path, role="run"))
+        with open(self.probe_path, "x"):
+            pass
+
+    def chunk_reports(self, images, camera_block=None, send_reports=True):
+        """The :class:`ChunkReports` of a chunk of ``images``, for the process that orients it."""
+        return ChunkReports(self.folder, os.path.basename(self.probe_path), {image: self.stems[image] for image in images},
+                            camera_block, send_reports)
+
+    def withdraw_probe(self):
+        """Take the probe away: the workers still running write no more reports (a cancel)."""
+        remove_quietly(self.probe_path)
+
+    def close(self):
+        """The journal closed (a rerun resumes from what it holds) and the probe taken away."""
+        self.journal.close()
+        self.withdraw_probe()
 
     def _refuse_inputs(self, inputs, opk_table):
         """No output may replace an input: the fixed files, and the reports named as an input in the folder."""
@@ -741,26 +855,27 @@ class ReportStream:
         return PhotoOutcome(entry["image"], report=LeanReport(entry["report"]),
                             report_file=self.stems[entry["image"]] + ".json")
 
-    def add(self, outcome):
-        """Write one finished photo's reports and journal line; returns its lean outcome."""
-        from .products.html_report import render
+    def note_crs(self, crs_wkt):
+        """The reports' CRS, journalled once (the OPK table's .prj is written from it)."""
+        if self.crs_wkt is None and crs_wkt:
+            self.crs_wkt = crs_wkt
+            self.journal.write(json.dumps({"crs_wkt": self.crs_wkt}) + "\n")
 
+    def add(self, outcome):
+        """Journal one finished photo, first writing its reports unless its worker wrote them (an outcome with
+        ``report_file``); returns its lean outcome."""
         if outcome.report is None:
             entry = {"image": outcome.image, "report": None, "error": outcome.error, "error_type": outcome.error_type}
         else:
-            stem = self.stems[outcome.image]
-            write_text_atomic(os.path.join(self.folder, stem + ".json"), to_json(outcome.report), overwrite=True,
-                              clean_folder=False)
-            write_text_atomic(os.path.join(self.folder, stem + ".html"), render(outcome.report, self.templates),
-                              overwrite=True, clean_folder=False)
+            if outcome.report_file is None:
+                write_report_files(os.path.join(self.folder, self.stems[outcome.image]), outcome.report, self.templates)
+                self.note_crs((outcome.report.get("crs") or {}).get("wkt"))
             entry = {"image": outcome.image, "report": {key: outcome.report[key] for key in LEAN_KEYS}}
-            crs = outcome.report.get("crs") or {}
-            if self.crs_wkt is None and crs.get("wkt"):
-                self.crs_wkt = crs["wkt"]
-                self.journal.write(json.dumps({"crs_wkt": self.crs_wkt}) + "\n")
         # The lean values are builtins (floats, ints, strings, None): they come back from the journal as they are.
         self.journal.write(json.dumps(entry, allow_nan=False) + "\n")
         self.journal.flush()
+        if isinstance(outcome.report, LeanReport) and outcome.report_file is not None:
+            return outcome
         return self._outcome(entry)
 
     def finish(self, batch, opk_table=None):

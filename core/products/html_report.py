@@ -59,6 +59,17 @@ def load_templates(path=TEMPLATE_PATH):
     return FilledTemplate(_BLOCK.sub("", text)), blocks
 
 
+_CACHED = {}
+
+
+def cached_templates(path=TEMPLATE_PATH):
+    """:func:`load_templates` of ``path``, read once per process (a batch's workers fill thousands of pages)."""
+    key = str(path)
+    if key not in _CACHED:
+        _CACHED[key] = load_templates(path)
+    return _CACHED[key]
+
+
 def _fmt(value, digits=3):
     if type(value) is float:  # the common case, directly (``value - value`` is 0 for a finite value only)
         return f"{value:.{digits}f}" if value - value == 0.0 else "–"
