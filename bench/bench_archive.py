@@ -24,6 +24,7 @@ import atexit
 import cProfile
 import io
 import json
+import math
 import os
 import platform
 import pstats
@@ -102,7 +103,8 @@ def child_end_to_end(gcp_file, out, workers="1"):
     wall, cpu = time.perf_counter() - start, time.process_time() - cpu
     workers_usage = resource.getrusage(resource.RUSAGE_CHILDREN)
     files = len(os.listdir(os.path.join(out, "reports")))
-    return {"wall_s": wall, "cpu_s": cpu + workers_usage.ru_utime + workers_usage.ru_stime, "read_s": read_s,
+    return {"wall_s": wall, "cpu_s": cpu + workers_usage.ru_utime + workers_usage.ru_stime, "main_cpu_s": cpu,  # the main process alone
+            "read_s": read_s,
             "photos": len(batch.images), "ok": len(batch.succeeded), "files": files, "workers": workers,
             "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
             "worker_peak_rss_mb": workers_usage.ru_maxrss / 1024.0 if workers > 1 else 0.0}
@@ -269,9 +271,9 @@ def main():
         "CPU time counts the main process and the workers; peak memory is the main process's, and the largest "
         "worker's beside it.",
         "",
-        "| photos | GCP rows | wall s | photos/s | CPU ms/photo | reading s | peak memory MB | worker peak MB | "
-        "files written | load |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| photos | GCP rows | wall s | photos/s | CPU ms/photo | main process CPU ms/photo | reading s | "
+        "peak memory MB | worker peak MB | files written | load |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     solve_lines = _solve_header() if "solve" in args.parts else []
     per_size = {}
@@ -286,7 +288,8 @@ def main():
                 os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1") if args.workers > 1 else None)
             per_size[size] = e2e
             e2e_lines.append(f"| {size} | {size * GCPS_PER_PHOTO} | {e2e['wall_s']:.1f} | {size / e2e['wall_s']:.0f} | "
-                             f"{1e3 * e2e['cpu_s'] / size:.2f} | {e2e['read_s']:.1f} | {e2e['peak_rss_mb']:.0f} | "
+                             f"{1e3 * e2e['cpu_s'] / size:.2f} | {1e3 * e2e.get('main_cpu_s', math.nan) / size:.2f} | "
+                             f"{e2e['read_s']:.1f} | {e2e['peak_rss_mb']:.0f} | "
                              f"{e2e['worker_peak_rss_mb']:.0f} | {e2e['files']} | {os.getloadavg()[0]:.1f} |")
         shutil.rmtree(out)
         if "solve" in args.parts:
