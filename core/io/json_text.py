@@ -75,17 +75,28 @@ def _key_text(key):
     return text
 
 
+# The types _layout may lay out over several lines (below LAYOUT_LEVELS); any other value is a leaf.
+_LAID_OUT = (dict, list, np.ndarray)
+
+
 def _layout(value, level, indent, parts):
     """Append the text of ``value`` at ``level`` to ``parts`` (see the module's docstring)."""
     if isinstance(value, np.ndarray):
         value = value.tolist()  # laid out as the list it is
     if level < LAYOUT_LEVELS and isinstance(value, dict) and value:
         inner = "\n" + " " * (indent * (level + 1))
-        parts.append("{")
+        separator = "," + inner
+        deeper = level + 1 < LAYOUT_LEVELS
+        append = parts.append
+        append("{" + inner)
         for position, (key, item) in enumerate(value.items()):
-            parts.append(("," if position else "") + inner + _key_text(key))
-            _layout(item, level + 1, indent, parts)
-        parts.append("\n" + " " * (indent * level) + "}")
+            append(separator + _key_text(key) if position else _key_text(key))
+            # What _layout would lay out goes down a level; the rest (every value at the last level) is a leaf.
+            if deeper and isinstance(item, _LAID_OUT):
+                _layout(item, level + 1, indent, parts)
+            else:
+                append(_leaf(item))
+        append("\n" + " " * (indent * level) + "}")
     elif (level < LAYOUT_LEVELS and isinstance(value, list) and value
           and all(isinstance(item, (dict, list)) for item in value)):
         inner = "\n" + " " * (indent * (level + 1))

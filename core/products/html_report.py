@@ -37,19 +37,36 @@ class FilledTemplate:
 
     def __init__(self, text):
         self.template = text
-        pieces, last = [], 0
+        pieces, positional, last = [], [], 0
+        self.names = []  # the placeholders' names, in the order of their first use
         for match in Template.pattern.finditer(text):
             escaped, named, braced, invalid = match.group("escaped", "named", "braced", "invalid")
             if invalid is not None:
                 raise ValueError(f"Invalid placeholder in the report template: {text[match.start():match.start() + 20]!r}")
-            pieces.append(text[last:match.start()].replace("{", "{{").replace("}", "}}"))
-            pieces.append("$" if escaped is not None else "{" + (named or braced) + "}")
+            literal = text[last:match.start()].replace("{", "{{").replace("}", "}}")
+            pieces.append(literal)
+            positional.append(literal)
+            if escaped is not None:
+                pieces.append("$")
+                positional.append("$")
+            else:
+                name = named or braced
+                if name not in self.names:
+                    self.names.append(name)
+                pieces.append("{" + name + "}")
+                positional.append("{" + str(self.names.index(name)) + "}")
             last = match.end()
-        pieces.append(text[last:].replace("{", "{{").replace("}", "}}"))
-        self._pattern = "".join(pieces)
+        tail = text[last:].replace("{", "{{").replace("}", "}}")
+        self._pattern = "".join(pieces) + tail
+        self._positional = "".join(positional) + tail
 
     def substitute(self, **values):
         return self._pattern.format_map(values)
+
+    def fill_rows(self, columns):
+        """The template filled once per row of ``columns`` ({name: list of values, one per row}): what
+        ``substitute`` gives for each row, without a mapping per row."""
+        return list(map(self._positional.format, *(columns[name] for name in self.names)))
 
 
 def load_templates(path=TEMPLATE_PATH):
@@ -82,8 +99,18 @@ def _fmt(value, digits=3):
     return f"{value:.{digits}f}" if math.isfinite(value) else "–"
 
 
+# Escaped texts, kept (a batch's reports repeat their GCP ids, decisions and labels).
+_ESCAPED = {}
+
+
 def _esc(value):
-    return html.escape(str(value if value is not None else ""))
+    text = value if type(value) is str else str(value if value is not None else "")
+    escaped = _ESCAPED.get(text)
+    if escaped is None:
+        if len(_ESCAPED) > 65536:
+            _ESCAPED.clear()
+        escaped = _ESCAPED[text] = html.escape(text)
+    return escaped
 
 
 def render(report, templates=None):
@@ -190,8 +217,7 @@ def _gcp_rows(gcps, row):
                                           _formatted([g.get("critical_value") for g in gcps], 2))],
         used=[_esc(g.get("decision") or ("inlier" if ok else "blunder")) for g, ok in zip(gcps, inlier)],
     )
-    names = list(columns)
-    return [row.substitute(**dict(zip(names, values))) for values in zip(*columns.values())]
+    return row.fill_rows(columns)
 
 
 def _camera_rows(camera, priors, blocks):
@@ -327,30 +353,33 @@ def residual_svg(report, blocks, plot_width=640):
     longest = max(lengths, default=0.0)
     # the longest inlier arrow spans ~8% of the frame width
     scale = round_down_125(0.08 * width / longest) if longest > 0 else 1.0
-    arrows = []
+    columns = {name: [] for name in ("x", "y", "x2", "y2", "colour", "kind", "dash", "label_x", "label_y", "anchor",
+                                     "label")}
+    right, bottom = margin + width * factor, top + frame_height
     for g in gcps:
-        kind = "inlier" if g.get("inlier", True) else "blunder"
-        colour = INLIER_COLOUR if kind == "inlier" else BLUNDER_COLOUR
+        inlier = g.get("inlier", True)
         x, y = margin + g["col"] * factor, top + g["row"] * factor
         dx, dy = g["residual_px"][:2]
         # Blunders at their true length (they need no exaggeration), shortened along their direction where
         # they would leave the frame, so one wild point does not hide the rest.
-        vector_x, vector_y = dx * factor * (scale if kind == "inlier" else 1.0), dy * factor * (scale if kind == "inlier" else 1.0)
-        room = [1.0]
-        for start, step, low, high in ((x, vector_x, margin, margin + width * factor), (y, vector_y, top, top + frame_height)):
+        vector_x, vector_y = dx * factor * (scale if inlier else 1.0), dy * factor * (scale if inlier else 1.0)
+        shrink = 1.0
+        for start, step, low, high in ((x, vector_x, margin, right), (y, vector_y, top, bottom)):
             if step > 0:
-                room.append((high - start) / step)
+                shrink = min(shrink, (high - start) / step)
             elif step < 0:
-                room.append((low - start) / step)
-        shrink = max(0.0, min(room))
-        end_x, end_y = x + vector_x * shrink, y + vector_y * shrink
-        label = g["id"] if kind == "inlier" else f"{g['id']} ({math.hypot(dx, dy):.0f} px)"
+                shrink = min(shrink, (low - start) / step)
+        shrink = max(0.0, shrink)
+        label = g["id"] if inlier else f"{g['id']} ({math.hypot(dx, dy):.0f} px)"
         # A label that would run past the picture's right edge (~6 units a character) ends at its point.
         right_side = x + 4 + 6.0 * len(label) > plot_width
-        arrows.append(blocks["residual_arrow"].substitute(
-            x=f"{x:.1f}", y=f"{y:.1f}", x2=f"{end_x:.1f}", y2=f"{end_y:.1f}", colour=colour, kind=kind,
-            dash="4 3" if shrink < 1.0 else "none", label_x=f"{x - 4 if right_side else x + 4:.1f}",
-            label_y=f"{y - 4:.1f}", anchor="end" if right_side else "start", label=_esc(label)))
+        for name, value in (("x", f"{x:.1f}"), ("y", f"{y:.1f}"), ("x2", f"{x + vector_x * shrink:.1f}"),
+                            ("y2", f"{y + vector_y * shrink:.1f}"), ("colour", INLIER_COLOUR if inlier else BLUNDER_COLOUR),
+                            ("kind", "inlier" if inlier else "blunder"), ("dash", "4 3" if shrink < 1.0 else "none"),
+                            ("label_x", f"{x - 4 if right_side else x + 4:.1f}"), ("label_y", f"{y - 4:.1f}"),
+                            ("anchor", "end" if right_side else "start"), ("label", _esc(label))):
+            columns[name].append(value)
+    arrows = blocks["residual_arrow"].fill_rows(columns) if gcps else []
     scale_px = round_down_125(0.2 * width / scale) if scale else 1.0
     bar = scale_px * scale * factor
     frame_bottom = top + frame_height

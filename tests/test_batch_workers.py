@@ -1,0 +1,125 @@
+"""The processes that orient a batch's chunks write their photos' reports themselves where they see the run's
+report folder, and hand them back to the main process where they do not; the outputs are the serial run's,
+byte for byte, either way."""
+
+import dataclasses
+import os
+import threading
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+import numpy as np
+
+from resection.core.batch import JOURNAL, ChunkReports, LeanReport, orient_batch
+from synthetic import write_odm_block
+
+
+def _outputs(folder):
+    return {name: (folder / name).read_bytes() for name in sorted(os.listdir(folder)) if name != JOURNAL}
+
+
+class ElsewherePool(ThreadPoolExecutor):
+    """Workers on machines where the report folder's path names another folder (a cluster without a shared
+    folder): each chunk's ChunkReports is handed over with ``elsewhere`` as its folder, as such a worker
+    would resolve the path. Counts the chunks handed over with one."""
+
+    def __init__(self, elsewhere):
+        super().__init__(max_workers=2)
+        self.elsewhere, self.handed = str(elsewhere), 0
+
+    def submit(self, fn, *args):
+        args = list(args)
+        for index, value in enumerate(args):
+            if isinstance(value, ChunkReports):
+                args[index] = dataclasses.replace(value, folder=self.elsewhere)
+                self.handed += 1
+        return super().submit(fn, *args)
+
+
+def test_workers_that_do_not_see_the_folder_send_the_reports_back_and_the_bytes_are_the_serial_run_s(tmp_path):
+    gcp_file = tmp_path / "gcp_list.txt"
+    camera = write_odm_block(gcp_file, np.random.default_rng(31), photos=64)
+    serial, remote, elsewhere = tmp_path / "serial", tmp_path / "remote", tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    orient_batch(str(gcp_file), camera, report_folder=serial, opk_table=tmp_path / "serial.csv")
+    with ElsewherePool(elsewhere) as pool:
+        batch = orient_batch(str(gcp_file), camera, executor=pool, report_folder=remote,
+                             opk_table=tmp_path / "remote.csv", progress_reports=False)
+    assert pool.handed == 32 and len(batch.succeeded) == 64
+    assert os.listdir(elsewhere) == []  # no probe there: nothing written into the other machine's folder
+    expected, got = _outputs(serial), _outputs(remote)
+    assert sorted(got) == sorted(expected) and [name for name in expected if got[name] != expected[name]] == []
+    assert (tmp_path / "remote.csv").read_bytes() == (tmp_path / "serial.csv").read_bytes()
+    assert (tmp_path / "remote.prj").read_bytes() == (tmp_path / "serial.prj").read_bytes()
+
+
+def test_worker_processes_write_the_reports_of_the_serial_run_and_send_back_lean_outcomes(tmp_path):
+    gcp_file = tmp_path / "gcp_list.txt"
+    camera = write_odm_block(gcp_file, np.random.default_rng(32), photos=64)
+    serial, pooled = tmp_path / "serial", tmp_path / "pooled"
+    orient_batch(str(gcp_file), camera, report_folder=serial, opk_table=tmp_path / "serial.csv")
+    seen = []
+    with ProcessPoolExecutor(2) as pool:
+        batch = orient_batch(str(gcp_file), camera, executor=pool, report_folder=pooled,
+                             opk_table=tmp_path / "pooled.csv", progress=lambda *args: seen.append(args[2]),
+                             progress_reports=False)
+        worker_pids = set(pool._processes)
+    assert len(batch.succeeded) == 64 and len(seen) == 64
+    # progress_reports=False: progress is handed the lean outcome, with its report's file name.
+    assert all(isinstance(o.report, LeanReport) and o.report_file == o.image.replace(".jpg", ".json") for o in seen)
+    expected, got = _outputs(serial), _outputs(pooled)
+    assert sorted(got) == sorted(expected) and [name for name in expected if got[name] != expected[name]] == []
+    assert (tmp_path / "pooled.csv").read_bytes() == (tmp_path / "serial.csv").read_bytes()
+    assert worker_pids and os.getpid() not in worker_pids
+
+
+def test_progress_gets_the_whole_report_from_a_worker_that_wrote_it(tmp_path):
+    gcp_file = tmp_path / "gcp_list.txt"
+    camera = write_odm_block(gcp_file, np.random.default_rng(33), photos=40)
+    seen = {}
+    with ThreadPoolExecutor(2) as pool:
+        orient_batch(str(gcp_file), camera, executor=pool, report_folder=tmp_path / "reports",
+                     progress=lambda done, total, outcome: seen.setdefault(outcome.image, outcome))
+    assert len(seen) == 40
+    for outcome in seen.values():
+        assert isinstance(outcome.report, dict) and len(outcome.report["gcps"]) == 12
+        assert outcome.report_file == outcome.image.replace(".jpg", ".json")
+
+
+def test_a_cancelled_batch_on_a_pool_leaves_no_report_its_summary_does_not_list(tmp_path, monkeypatch):
+    """The chunks running when the batch is cancelled are waited for and recorded: once the pool is shut down
+    (every task it had run to its end), the folder holds the reports of the photos the summary lists as
+    oriented, and no others. The reports are written slowly here, so that the cancel finds chunks writing."""
+    import csv
+    import time
+
+    from resection.core import batch as batch_module
+
+    write = batch_module.write_report_files
+
+    def slow_write(*args):
+        time.sleep(0.01)
+        write(*args)
+
+    monkeypatch.setattr(batch_module, "write_report_files", slow_write)
+    gcp_file = tmp_path / "gcp_list.txt"
+    camera = write_odm_block(gcp_file, np.random.default_rng(34), photos=192)
+    folder = tmp_path / "reports"
+    done = []
+    started = threading.Event()
+    with ThreadPoolExecutor(2) as pool:
+        batch = orient_batch(str(gcp_file), camera, executor=pool, report_folder=folder, finish_cancelled=True,
+                             progress=lambda count, *_: (done.append(count), started.set()),
+                             cancel=lambda: len(done) >= 30)
+    assert started.is_set() and batch.cancelled and 30 <= len(batch.outcomes) < 192
+    with open(folder / "summary.csv", newline="") as stream:
+        rows = list(csv.DictReader(stream))
+    listed = {row["report"] for row in rows if row["status"] == "ok"}
+    assert len(listed) == len(batch.succeeded) and {o.report_file for o in batch.succeeded} == listed
+    reports = {name for name in os.listdir(folder) if name.endswith(".json")}
+    htmls = {name[:-len(".html")] + ".json" for name in os.listdir(folder) if name.endswith(".html")}
+    assert reports == htmls == listed
+    assert [name for name in os.listdir(folder) if name.startswith(".") and name != JOURNAL] == []  # no probe left
+    rerun = orient_batch(str(gcp_file), camera, report_folder=folder)
+    whole = tmp_path / "whole"
+    orient_batch(str(gcp_file), camera, report_folder=whole)
+    assert len(rerun.succeeded) == 192 and _outputs(folder) == _outputs(whole)
