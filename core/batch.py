@@ -9,7 +9,8 @@ chunks (and while waiting for them; a small batch has chunks of one photo); once
 and the result holds the photos finished so far only.
 
 With ``report_folder`` the outputs stream: each photo's ``<photo>.json`` and ``<photo>.html`` are written as
-its chunk finishes, and its outcome keeps a lean summary (:class:`LeanReport` over :data:`LEAN_KEYS`) with the report's file
+its chunk finishes, by the process that oriented the chunk (a worker; this process without an executor)
+where that process sees the folder, and its outcome keeps a lean summary (:class:`LeanReport` over :data:`LEAN_KEYS`) with the report's file
 name instead of the whole report; ``summary.csv`` and the omega/phi/kappa table are written at the end from
 those summaries. Memory then holds, per photo, the GCP list as read (columns: a few tens of bytes a GCP row,
 see :class:`~resection.core.gcp.GcpSet`), its name and report name, and one lean outcome (a few hundred
@@ -23,6 +24,18 @@ matched by their content, see :func:`_fingerprint`) resume: the chunks whose
 photos the journal lists (with their reports on disk) are not run again, the others are, and the outputs
 are the same, byte for byte, as those of a run never interrupted. A line cut short by a kill is not taken
 as done, and a report is only ever written whole (a temporary file, then a rename).
+
+A worker knows it sees the run's folder by a probe file the run keeps there while it runs (a temporary of
+this process, :class:`ChunkReports`): a worker that does not see it (a cluster's node without the folder, its
+path naming another folder or none there) writes nothing and sends its photos' whole reports back, which
+this process then writes, so that a cluster without a shared folder gives the same files, with the reports
+sent over the network. A worker that wrote its photos' reports sends back lean outcomes only, unless
+``progress`` wants whole reports (``progress_reports``). On a cancel the probe is taken away first, so that
+the workers still running write no further photo; the chunks that were running are waited for and recorded
+(a ``concurrent.futures`` future cannot be stopped once it runs), so that no report lands after the batch
+ends beside a summary that says its photo was not run. A dask future is cancelled whatever its state: a task
+already running finishes the photo it is writing, and a rerun finds that photo unjournalled and writes it
+again.
 """
 
 import csv
@@ -251,7 +264,8 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
     all, in order of first appearance). ``executor``: anything with ``submit(fn, *args)`` returning futures
     with ``result()``, ``cancel()`` and ``add_done_callback()`` (concurrent.futures executors,
     ``dask.distributed.Client``); None runs here. ``progress(done, total, outcome)`` is called after each
-    photo, with its whole report (also when the result keeps lean ones); ``resumed(outcome)`` is called for
+    photo, with its whole report (also when the result keeps lean ones; with ``progress_reports=False`` and a
+    report folder, its lean outcome, which spares sending each report back from worker processes); ``resumed(outcome)`` is called for
     each photo taken as done from ``report_folder`` (below), before the others run, with its whole report read
     back from its JSON file (the Processing algorithm draws its layers from both); ``cancel()`` -> True stops between
     photos. ``crs``, ``dem``, ``robust``, ``threshold_px``,
@@ -767,8 +781,9 @@ class ReportStream:
 
     def chunk_reports(self, images, camera_block=None, send_reports=True):
         """The :class:`ChunkReports` of a chunk of ``images``, for the process that orients it."""
-        return ChunkReports(self.folder, os.path.basename(self.probe_path), {image: self.stems[image] for image in images},
-                            camera_block, send_reports)
+        # Absolute: a worker's working folder is not this process's.
+        return ChunkReports(os.path.abspath(self.folder), os.path.basename(self.probe_path),
+                            {image: self.stems[image] for image in images}, camera_block, send_reports)
 
     def withdraw_probe(self):
         """Take the probe away: the workers still running write no more reports (a cancel)."""
