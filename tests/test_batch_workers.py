@@ -17,6 +17,22 @@ def _outputs(folder):
     return {name: (folder / name).read_bytes() for name in sorted(os.listdir(folder)) if name != JOURNAL}
 
 
+def _serial_run(tmp_path, seed, photos=64):
+    """A GCP file of ``photos`` photos, its camera, and its serial run's report folder (OPK table beside)."""
+    gcp_file = tmp_path / "gcp_list.txt"
+    camera = write_odm_block(gcp_file, np.random.default_rng(seed), photos=photos)
+    orient_batch(str(gcp_file), camera, report_folder=tmp_path / "serial", opk_table=tmp_path / "serial.csv")
+    return gcp_file, camera
+
+
+def _assert_the_serial_run_s_bytes(tmp_path, name):
+    """The report folder ``name`` and its OPK table (with .prj) hold the serial run's bytes."""
+    expected, got = _outputs(tmp_path / "serial"), _outputs(tmp_path / name)
+    assert sorted(got) == sorted(expected) and [file for file in expected if got[file] != expected[file]] == []
+    for suffix in (".csv", ".prj"):
+        assert (tmp_path / (name + suffix)).read_bytes() == (tmp_path / ("serial" + suffix)).read_bytes()
+
+
 class ElsewherePool(ThreadPoolExecutor):
     """Workers on machines where the report folder's path names another folder (a cluster without a shared
     folder): each chunk's ChunkReports is handed over with ``elsewhere`` as its folder, as such a worker
@@ -36,39 +52,29 @@ class ElsewherePool(ThreadPoolExecutor):
 
 
 def test_workers_that_do_not_see_the_folder_send_the_reports_back_and_the_bytes_are_the_serial_run_s(tmp_path):
-    gcp_file = tmp_path / "gcp_list.txt"
-    camera = write_odm_block(gcp_file, np.random.default_rng(31), photos=64)
-    serial, remote, elsewhere = tmp_path / "serial", tmp_path / "remote", tmp_path / "elsewhere"
+    gcp_file, camera = _serial_run(tmp_path, 31)
+    elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
-    orient_batch(str(gcp_file), camera, report_folder=serial, opk_table=tmp_path / "serial.csv")
     with ElsewherePool(elsewhere) as pool:
-        batch = orient_batch(str(gcp_file), camera, executor=pool, report_folder=remote,
+        batch = orient_batch(str(gcp_file), camera, executor=pool, report_folder=tmp_path / "remote",
                              opk_table=tmp_path / "remote.csv", progress_reports=False)
     assert pool.handed == 32 and len(batch.succeeded) == 64
     assert os.listdir(elsewhere) == []  # no probe there: nothing written into the other machine's folder
-    expected, got = _outputs(serial), _outputs(remote)
-    assert sorted(got) == sorted(expected) and [name for name in expected if got[name] != expected[name]] == []
-    assert (tmp_path / "remote.csv").read_bytes() == (tmp_path / "serial.csv").read_bytes()
-    assert (tmp_path / "remote.prj").read_bytes() == (tmp_path / "serial.prj").read_bytes()
+    _assert_the_serial_run_s_bytes(tmp_path, "remote")
 
 
 def test_worker_processes_write_the_reports_of_the_serial_run_and_send_back_lean_outcomes(tmp_path):
-    gcp_file = tmp_path / "gcp_list.txt"
-    camera = write_odm_block(gcp_file, np.random.default_rng(32), photos=64)
-    serial, pooled = tmp_path / "serial", tmp_path / "pooled"
-    orient_batch(str(gcp_file), camera, report_folder=serial, opk_table=tmp_path / "serial.csv")
+    gcp_file, camera = _serial_run(tmp_path, 32)
     seen = []
     with ProcessPoolExecutor(2) as pool:
-        batch = orient_batch(str(gcp_file), camera, executor=pool, report_folder=pooled,
+        batch = orient_batch(str(gcp_file), camera, executor=pool, report_folder=tmp_path / "pooled",
                              opk_table=tmp_path / "pooled.csv", progress=lambda *args: seen.append(args[2]),
                              progress_reports=False)
         worker_pids = set(pool._processes)
     assert len(batch.succeeded) == 64 and len(seen) == 64
     # progress_reports=False: progress is handed the lean outcome, with its report's file name.
     assert all(isinstance(o.report, LeanReport) and o.report_file == o.image.replace(".jpg", ".json") for o in seen)
-    expected, got = _outputs(serial), _outputs(pooled)
-    assert sorted(got) == sorted(expected) and [name for name in expected if got[name] != expected[name]] == []
-    assert (tmp_path / "pooled.csv").read_bytes() == (tmp_path / "serial.csv").read_bytes()
+    _assert_the_serial_run_s_bytes(tmp_path, "pooled")
     assert worker_pids and os.getpid() not in worker_pids
 
 
