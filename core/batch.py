@@ -57,8 +57,8 @@ from .camera import Camera
 from .errors import AmbiguousPoseError, InputError, ResectionError
 from .gcp import GcpSet, image_key
 from .io.files import (
-    make_folder, refuse_inputs_as_outputs, remove_quietly, remove_stale_temporaries, temporary_path,
-    write_all_or_nothing, write_text_atomic,
+    environment_errors, make_folder, refuse_inputs_as_outputs, remove_quietly, remove_stale_temporaries,
+    temporary_path, write_all_or_nothing, write_text_atomic,
 )
 from .io.json_text import to_json
 
@@ -364,11 +364,6 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
         if progress is not None:
             progress(len(finished), len(images), whole)
 
-    if stream is not None:
-        for outcome in stream.done_outcomes(chunks):
-            finished[outcome.image] = outcome
-            if resumed is not None:
-                resumed(stream.read_back(outcome))
     def chunk_jobs(chunk):
         # Each photo gets only its own GCPs (less to send to a remote worker), built as its chunk is handed
         # out, so that the subsets of chunks not yet run are not held; a photo without GCPs or without a
@@ -404,6 +399,11 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
             record(outcome)
 
     try:
+        if stream is not None:
+            for outcome in stream.done_outcomes(chunks):
+                finished[outcome.image] = outcome
+                if resumed is not None:
+                    resumed(stream.read_back(outcome))
         if executor is None:
             for jobs in todo:
                 if stop():
@@ -776,7 +776,7 @@ class ReportStream:
         self.journal = open(self.journal_path, "a", encoding="utf-8", newline="\n")
         # Named as a temporary of this process: a killed run's probe goes with its other temporaries.
         self.probe_path = str(temporary_path(self.journal_path, role="run"))
-        with open(self.probe_path, "x"):
+        with environment_errors(self.probe_path), open(self.probe_path, "x"):
             pass
 
     def chunk_reports(self, images, camera_block=None, send_reports=True):
