@@ -54,7 +54,7 @@ from typing import List, NamedTuple, Optional
 import numpy as np
 
 from .camera import Camera
-from .errors import AmbiguousPoseError, InputError, ResectionError
+from .errors import AmbiguousPoseError, FileError, InputError, ResectionError
 from .gcp import GcpSet, image_key
 from .io.files import (
     environment_errors, make_folder, refuse_inputs_as_outputs, remove_quietly, remove_stale_temporaries,
@@ -502,6 +502,10 @@ def _run_on_executor(executor, todo, options, record_chunk, stop, batch, reports
         images = futures.pop(future)
         try:
             result = future.result()
+        except FileError:  # a worker's report refused by the folder (a full disk, a read-only folder): named
+            for other in futures:
+                other.cancel()
+            raise
         except Exception as error:  # the worker itself died, or the future was cancelled elsewhere
             result = [PhotoOutcome(image, error=f"{type(error).__name__}: {error}", error_type=type(error).__name__)
                       for image in images]

@@ -129,3 +129,20 @@ def test_a_cancelled_batch_on_a_pool_leaves_no_report_its_summary_does_not_list(
     whole = tmp_path / "whole"
     orient_batch(str(gcp_file), camera, report_folder=whole)
     assert len(rerun.succeeded) == 192 and _outputs(folder) == _outputs(whole)
+
+
+def test_a_report_the_folder_refuses_in_a_worker_stops_the_batch_naming_it(tmp_path):
+    """A worker's report that the folder refuses (here a folder in the way of one report; a full disk or a
+    read-only folder alike) stops the batch with the FileError naming it, as the main process's own write
+    does, rather than failing every photo of the chunks after it."""
+    import pytest
+
+    from resection.core import FileError
+
+    gcp_file = tmp_path / "gcp_list.txt"
+    camera = write_odm_block(gcp_file, np.random.default_rng(35), photos=64)
+    folder = tmp_path / "reports"
+    (folder / "photo_00010.json").mkdir(parents=True)
+    with ThreadPoolExecutor(2) as pool, pytest.raises(FileError, match="photo_00010.json is a folder"):
+        orient_batch(str(gcp_file), camera, executor=pool, report_folder=folder)
+    assert [name for name in os.listdir(folder) if name.startswith(".") and name != JOURNAL] == []  # no probe left
