@@ -142,11 +142,29 @@ def test_a_cancelled_batch_on_a_dask_cluster_stops_and_a_rerun_finishes_it(tmp_p
     assert not rerun.cancelled and len(rerun.succeeded) == 96 and len(again) <= 96 - 30 + 3
     whole = tmp_path / "whole"
     orient_batch(str(gcp_file), camera, report_folder=whole)
-    assert _outputs_no_table(tmp_path / "reports") == _outputs_no_table(whole)
+    got, expected = _outputs_no_table(tmp_path / "reports"), _outputs_no_table(whole)
+    assert sorted(got) == sorted(expected)
+    assert _differences(got, expected) == []
 
 
 def _outputs_no_table(folder):
     return {name: (folder / name).read_bytes() for name in sorted(os.listdir(folder)) if name != JOURNAL}
+
+
+def _differences(got, expected):
+    """The files whose bytes differ, each with the report keys whose values differ (JSON reports), so that a
+    failure says what changed."""
+    found = []
+    for name in sorted(expected):
+        if got.get(name) == expected[name]:
+            continue
+        if name.endswith(".json") and name in got:
+            a, b = json.loads(got[name]), json.loads(expected[name])
+            keys = sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k))
+            found.append((name, [(k, a.get(k), b.get(k)) for k in keys]))
+        else:
+            found.append((name, None))
+    return found
 
 
 def test_a_report_folder_never_replaces_an_input(tmp_path):
