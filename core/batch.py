@@ -502,15 +502,31 @@ def _run_on_executor(executor, todo, options, record_chunk, stop, batch, reports
         images = futures.pop(future)
         try:
             result = future.result()
-        except FileError:  # a worker's report refused by the folder (a full disk, a read-only folder): named
-            for other in futures:
-                other.cancel()
+        except FileError:  # an output the folder refuses (a full disk, a folder in the way): named
             raise
         except Exception as error:  # the worker itself died, or the future was cancelled elsewhere
             result = [PhotoOutcome(image, error=f"{type(error).__name__}: {error}", error_type=type(error).__name__)
                       for image in images]
         record_chunk(result)
 
+    try:
+        _run_window(futures, window, submit_next, collect, done, stop, batch, stream)
+    except FileError:
+        # The folder refuses a report: the batch stops, and no worker writes after it (those running are
+        # waited for, their results let go; those not started are cancelled).
+        if stream is not None:
+            stream.withdraw_probe()
+        for future in list(futures):
+            if not future.done() and future.cancel() is False:
+                try:
+                    future.result()
+                except Exception:
+                    pass
+        raise
+
+
+def _run_window(futures, window, submit_next, collect, done, stop, batch, stream):
+    """The loop of :func:`_run_on_executor`: ``window`` chunks in flight, each collected as it finishes."""
     while len(futures) < window and submit_next():
         pass
     while futures:
@@ -724,16 +740,25 @@ class ChunkReports:
 
         probe = os.path.join(self.folder, self.probe)
         written, crs_wkt = [], None
+        writable = True
         for outcome in outcomes:
             # Asked per photo: a cancelled run takes its probe away, and its workers stop writing then.
-            if outcome.report is None or not os.path.exists(probe):
+            if not writable or outcome.report is None or not os.path.exists(probe):
                 written.append(outcome)
                 continue
             report = outcome.report
             if self.camera_block is not None:
                 report["camera"].update(self.camera_block)
             stem = self.stems[outcome.image]
-            write_report_files(os.path.join(self.folder, stem), report, cached_templates())
+            try:
+                write_report_files(os.path.join(self.folder, stem), report, cached_templates())
+            except FileError:
+                # This process sees the folder but may not write there (a worker run as another user, a
+                # read-only mount on its node): the main process writes this chunk's reports, and names the
+                # folder's fault if it cannot either (a full disk, a folder in the way).
+                writable = False
+                written.append(outcome)
+                continue
             crs_wkt = crs_wkt or (report.get("crs") or {}).get("wkt")
             written.append(PhotoOutcome(outcome.image, report=report if self.send_reports else LeanReport(report),
                                         report_file=stem + ".json"))

@@ -146,3 +146,55 @@ def test_a_report_the_folder_refuses_in_a_worker_stops_the_batch_naming_it(tmp_p
     with ThreadPoolExecutor(2) as pool, pytest.raises(FileError, match="photo_00010.json is a folder"):
         orient_batch(str(gcp_file), camera, executor=pool, report_folder=folder)
     assert [name for name in os.listdir(folder) if name.startswith(".") and name != JOURNAL] == []  # no probe left
+
+
+def _no_file_writes():
+    """A worker process that sees the report folder but may write no byte to a file (its file-size limit 0,
+    as a worker run as another user or on a read-only mount meets the folder)."""
+    import resource
+    import signal
+
+    signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # a write beyond the limit then fails with EFBIG
+    resource.setrlimit(resource.RLIMIT_FSIZE, (0, resource.getrlimit(resource.RLIMIT_FSIZE)[1]))
+
+
+def test_workers_that_see_the_folder_but_cannot_write_there_hand_the_reports_back(tmp_path):
+    """Workers whose writes the folder refuses, where the main process may write, leave the writing to the
+    main process: the batch is the serial run's, byte for byte, and no temporary is left."""
+    gcp_file, camera = _serial_run(tmp_path, 36)
+    with ProcessPoolExecutor(2, initializer=_no_file_writes) as pool:
+        batch = orient_batch(str(gcp_file), camera, executor=pool, report_folder=tmp_path / "readonly",
+                             opk_table=tmp_path / "readonly.csv")
+    assert len(batch.succeeded) == 64
+    _assert_the_serial_run_s_bytes(tmp_path, "readonly")
+    assert [name for name in os.listdir(tmp_path / "readonly") if name.startswith(".") and name != JOURNAL] == []
+
+
+def test_after_a_refused_report_stops_the_batch_no_worker_writes_another(tmp_path, monkeypatch):
+    """The batch stopped by a report the folder refuses waits for the chunks still running and takes its probe
+    away first: once orient_batch has raised, no report appears in the folder (the reports are written slowly
+    here, so that the stop finds chunks writing)."""
+    import time
+
+    import pytest
+
+    from resection.core import FileError
+    from resection.core import batch as batch_module
+
+    write = batch_module.write_report_files
+
+    def slow_write(*args):
+        time.sleep(0.01)
+        write(*args)
+
+    monkeypatch.setattr(batch_module, "write_report_files", slow_write)
+    gcp_file = tmp_path / "gcp_list.txt"
+    camera = write_odm_block(gcp_file, np.random.default_rng(37), photos=192)
+    folder = tmp_path / "reports"
+    (folder / "photo_00040.json").mkdir(parents=True)
+    with ThreadPoolExecutor(2) as pool:
+        with pytest.raises(FileError, match="photo_00040.json is a folder"):
+            orient_batch(str(gcp_file), camera, executor=pool, report_folder=folder)
+        at_the_stop = sorted(os.listdir(folder))
+        time.sleep(0.5)
+        assert sorted(os.listdir(folder)) == at_the_stop
