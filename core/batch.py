@@ -153,6 +153,13 @@ class PhotoOutcome:
                                            if value is not None) + ")"
 
 
+class WorkerFailure(PhotoOutcome):
+    """A photo whose chunk the executor could not run (its worker died, its task was cancelled elsewhere): a
+    failed outcome of this run that the journal does not keep, so that a rerun orients the photo again."""
+
+    __slots__ = ()
+
+
 @dataclass
 class BatchResult:
     """The photos finished, in the order of the GCP list, and whether the batch was cancelled."""
@@ -305,7 +312,7 @@ def orient_batch(gcp_path_or_set, camera, images=None, executor=None, progress=N
     if check_points:
         from .statistics import check_ids, split_checks
 
-        if any(i not in gcps.id_names for i in set(check_ids(check_points))):
+        if gcps.id_names.missing(set(check_ids(check_points))):
             split_checks(gcps, check_points)  # every id listed must be a GCP of the list: it names those that are not
     options = {"dem": dem, "robust": robust, "threshold_px": threshold_px, "height": height,
                "pixel_sigma_px": pixel_sigma_px, "gcp_sigma_xy": gcp_sigma_xy, "gcp_sigma_z": gcp_sigma_z,
@@ -505,7 +512,7 @@ def _run_on_executor(executor, todo, options, record_chunk, stop, batch, reports
         except FileError:  # an output the folder refuses (a full disk, a folder in the way): named
             raise
         except Exception as error:  # the worker itself died, or the future was cancelled elsewhere
-            result = [PhotoOutcome(image, error=f"{type(error).__name__}: {error}", error_type=type(error).__name__)
+            result = [WorkerFailure(image, error=f"{type(error).__name__}: {error}", error_type=type(error).__name__)
                       for image in images]
         record_chunk(result)
 
@@ -802,11 +809,18 @@ class ReportStream:
         if self._previous is None:  # no journal of this run: a new run
             self._previous = _previous_reports(self.folder, os.path.join(self.folder, "summary.csv"))
             self._start_journal()
-        self.journal = open(self.journal_path, "a", encoding="utf-8", newline="\n")
-        # Named as a temporary of this process: a killed run's probe goes with its other temporaries.
+        # Named as a temporary of this process: a killed run's probe goes with its other temporaries. Made
+        # before the journal is opened, so that a folder refusing it leaves no open journal; a refusal names
+        # the folder (the probe is a hidden name of ours).
         self.probe_path = str(temporary_path(self.journal_path, role="run"))
-        with environment_errors(self.probe_path), open(self.probe_path, "x"):
+        with environment_errors(self.folder), open(self.probe_path, "x"):
             pass
+        try:
+            with environment_errors(self.journal_path):
+                self.journal = open(self.journal_path, "a", encoding="utf-8", newline="\n")
+        except BaseException:
+            remove_quietly(self.probe_path)
+            raise
 
     def chunk_reports(self, images, camera_block=None, send_reports=True):
         """The :class:`ChunkReports` of a chunk of ``images``, for the process that orients it."""
@@ -908,6 +922,8 @@ class ReportStream:
     def add(self, outcome):
         """Journal one finished photo, first writing its reports unless its worker wrote them (an outcome with
         ``report_file``); returns its lean outcome."""
+        if isinstance(outcome, WorkerFailure):  # not the photo's failure: a rerun tries it again
+            return outcome
         if outcome.report is None:
             entry = {"image": outcome.image, "report": None, "error": outcome.error, "error_type": outcome.error_type}
         else:

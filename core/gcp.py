@@ -164,6 +164,24 @@ class NameTable:
                 return True
         return False
 
+    def missing(self, names):
+        """The set of ``names`` not in the table, in one pass over it (``in`` would make one per name)."""
+        wanted = {name.encode(*_UTF8): name for name in names if isinstance(name, str)}
+        missing = {name for name in names if not isinstance(name, str)}
+        if not wanted:
+            return missing
+        sizes = np.array(sorted({len(encoded) for encoded in wanted}))
+        found = set()
+        for first in range(0, len(self), _BLOCK):  # a block's bytes objects at a time, as __iter__
+            if self._fixed is not None:
+                found.update(self._fixed[first:first + _BLOCK].tolist())
+            else:
+                bounds = self._offsets[first:first + _BLOCK + 1]
+                keep = np.flatnonzero(np.isin(np.diff(bounds), sizes))
+                starts, ends = bounds[keep].tolist(), bounds[keep + 1].tolist()
+                found.update(self._data[a:b] for a, b in zip(starts, ends))
+        return missing | {name for encoded, name in wanted.items() if encoded not in found}
+
     def take(self, codes):
         """The table of entries ``codes`` (indices, in that order)."""
         codes = np.asarray(codes, dtype=np.intp).reshape(-1)
@@ -349,7 +367,10 @@ class GcpRows:
 
     def add(self, gcp_id, x, y, z, col, row, image="", line=None, sigma_xy=_NAN, sigma_z=_NAN, sigma_px=_NAN,
             check=False):
-        """One row (the values as :class:`GroundControlPoint` takes them)."""
+        """One row (the values as :class:`GroundControlPoint` takes them; an id that is not text, a number say,
+        is held as its text)."""
+        if not isinstance(gcp_id, str):
+            gcp_id = str(gcp_id)
         n = len(self._lines)
         self._numbers.extend((x, y, z, col, row))
         try:
@@ -610,7 +631,8 @@ class GcpSet:
             yield np.arange(len(self))
             return
         _, starts, ends, order, _ = self._photo_groups()
-        by_start = np.argsort(starts, kind="stable")
+        held = np.flatnonzero(ends > starts)  # a photo name without rows (a set made from columns) has no block
+        by_start = held[np.argsort(starts[held], kind="stable")]
         bounds = list(zip(starts[by_start].tolist(), ends[by_start].tolist()))
         start = 0
         while start < len(bounds):

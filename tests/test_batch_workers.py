@@ -198,3 +198,36 @@ def test_after_a_refused_report_stops_the_batch_no_worker_writes_another(tmp_pat
         at_the_stop = sorted(os.listdir(folder))
         time.sleep(0.5)
         assert sorted(os.listdir(folder)) == at_the_stop
+
+
+def _dies_on_photo_5():
+    """A worker process killed (out of memory, pre-empted) while it orients photo_00005."""
+    from resection.core import orient as orient_module
+
+    real = orient_module.orient_many
+
+    def orient_many(jobs, options):
+        if any(image == "photo_00005.jpg" for _, _, image in jobs):
+            os._exit(1)
+        return real(jobs, options)
+
+    orient_module.orient_many = orient_many
+
+
+def test_photos_whose_worker_died_are_oriented_by_a_rerun(tmp_path):
+    """A worker that dies breaks its pool, which stops the batch with the pool's error; the journal keeps the
+    photos of the chunks the pool lost as not done (not as failed photos): a rerun into the folder orients
+    them and gives the uninterrupted run's bytes."""
+    import pytest
+    from concurrent.futures.process import BrokenProcessPool
+
+    gcp_file = tmp_path / "gcp_list.txt"
+    camera = write_odm_block(gcp_file, np.random.default_rng(38), photos=16)
+    folder = tmp_path / "reports"
+    with ProcessPoolExecutor(2, initializer=_dies_on_photo_5) as pool, pytest.raises(BrokenProcessPool):
+        orient_batch(str(gcp_file), camera, executor=pool, report_folder=folder)
+    assert '"photo_00005.jpg"' not in (folder / JOURNAL).read_text(encoding="utf-8")
+    rerun = orient_batch(str(gcp_file), camera, report_folder=folder)
+    assert len(rerun.succeeded) == 16
+    orient_batch(str(gcp_file), camera, report_folder=tmp_path / "whole")
+    assert _outputs(folder) == _outputs(tmp_path / "whole")

@@ -141,3 +141,35 @@ def test_a_line_beyond_32_bits_widens_the_line_column():
 def test_index_dtype_is_the_smallest_that_indexes_every_item():
     assert [index_dtype(n) for n in (0, 128, 129, 32768, 32769, 2 ** 31, 2 ** 31 + 1)] == [
         np.int8, np.int8, np.int16, np.int16, np.int32, np.int32, np.int64]
+
+
+@pytest.mark.parametrize("names", [UNIFORM, UNEVEN], ids=["uniform", "uneven"])
+def test_the_names_missing_from_a_table_are_found_in_one_pass(names):
+    table = NameTable(names)
+    asked = set(names) | {"g0", "a much", "zz", "Pé ", 5}
+    assert table.missing(asked) == {name for name in asked if name not in table} == {"g0", "a much", "zz", "Pé ", 5}
+    assert table.missing(set(names)) == set() and table.missing(set()) == set()
+    many = NameTable([f"id{k:07d}" for k in range(200_000)])
+    assert many.missing({"id0000000", "id0199999", "id0200000", "id"}) == {"id0200000", "id"}
+
+
+def test_an_id_that_is_not_text_is_held_as_its_text():
+    from resection.core import GcpSet, GroundControlPoint
+
+    points = [GroundControlPoint(5, 1.0, 2.0, 3.0, 10.0, 20.0, "a.jpg"),
+              GroundControlPoint(np.int64(7), 4.0, 5.0, 6.0, 30.0, 40.0, "a.jpg"),
+              GroundControlPoint("b", 7.0, 8.0, 9.0, 50.0, 60.0, "a.jpg")]
+    gcps = GcpSet(points)
+    assert gcps.ids == ["5", "7", "b"] and [p.id for p in gcps.for_image("a.jpg")] == ["5", "7", "b"]
+
+
+@pytest.mark.parametrize("photo", [[0, 0, 2, 2], [2, 2, 0, 0], [0, 2, 0, 2]], ids=["together", "reversed", "mixed"])
+def test_the_row_blocks_of_a_set_with_a_photo_name_without_rows_cover_every_row(photo):
+    from resection.core import GcpSet
+
+    columns = {"map_xyz": np.zeros((4, 3)), "pixel_xy": np.zeros((4, 2)), "line": np.arange(4),
+               "photo": np.array(photo), "id": np.array([0, 1, 0, 1]), "sigma": None, "check": None}
+    gcps = GcpSet.from_columns(columns, ["a.jpg", "unused.jpg", "b.jpg"], ["g1", "g2"])
+    blocks = [block.tolist() for block in gcps.row_blocks(2)]
+    assert sorted(row for block in blocks for row in block) == [0, 1, 2, 3]
+    assert sorted(sorted(np.array(photo)[block].tolist()) for block in blocks) == [[0, 0], [2, 2]]
