@@ -115,7 +115,6 @@ def test_a_film_certificate_without_marks_is_refused_by_read_camera(tmp_path):
 
 
 def test_the_scan_is_resampled_into_film_pixels(tmp_path):
-    rng = np.random.default_rng(4)
     matrix = _scan_to_film(angle_deg=1.2, offset=(-2.5, 2.0))
     marks_mm = {"1": (-2.0, 1.5), "2": (2.0, 1.5), "3": (2.0, -1.5), "4": (-2.0, -1.5)}
     certificate = tmp_path / "small.json"

@@ -14,7 +14,6 @@ from resection.core import (
     DuplicatePointError,
     ImplausiblePoseError,
     InputError,
-    NoValidSolutionError,
     ResectionError,
     TooFewPointsError,
     opk_to_world_to_camera,

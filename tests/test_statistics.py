@@ -8,7 +8,6 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from resection.core import (
-    Camera,
     ConvergenceError,
     InputError,
     Orientation,
@@ -169,6 +168,7 @@ def test_check_points_on_odm_br_are_left_out_and_reported_with_asprs_rmses():
     dx = np.array([p["dx"] for p in report["points"]])
     dy = np.array([p["dy"] for p in report["points"]])
     assert report["rmse_x"] == pytest.approx(np.sqrt(np.mean(dx**2)))
+    assert report["rmse_y"] == pytest.approx(np.sqrt(np.mean(dy**2)))
     assert report["rmse_h"] == pytest.approx(np.hypot(report["rmse_x"], report["rmse_y"]))
     # Targets 70 m below a 2904 px camera, residuals of a few pixels: centimetres to decimetres on the ground.
     assert 0.01 < report["rmse_h"] < 0.3 and report["rmse_z"] is not None
