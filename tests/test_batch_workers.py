@@ -91,11 +91,9 @@ def test_progress_gets_the_whole_report_from_a_worker_that_wrote_it(tmp_path):
         assert outcome.report_file == outcome.image.replace(".jpg", ".json")
 
 
-def test_a_cancelled_batch_on_a_pool_leaves_no_report_its_summary_does_not_list(tmp_path, monkeypatch):
-    """The chunks running when the batch is cancelled are waited for and recorded: once the pool is shut down
-    (every task it had run to its end), the folder holds the reports of the photos the summary lists as
-    oriented, and no others. The reports are written slowly here, so that the cancel finds chunks writing."""
-    import csv
+def _write_reports_slowly(monkeypatch):
+    """Each photo's reports written 10 ms late in this process (its threads), so that a stop finds chunks
+    writing."""
     import time
 
     from resection.core import batch as batch_module
@@ -107,6 +105,15 @@ def test_a_cancelled_batch_on_a_pool_leaves_no_report_its_summary_does_not_list(
         write(*args)
 
     monkeypatch.setattr(batch_module, "write_report_files", slow_write)
+
+
+def test_a_cancelled_batch_on_a_pool_leaves_no_report_its_summary_does_not_list(tmp_path, monkeypatch):
+    """The chunks running when the batch is cancelled are waited for and recorded: once the pool is shut down
+    (every task it had run to its end), the folder holds the reports of the photos the summary lists as
+    oriented, and no others. The reports are written slowly here, so that the cancel finds chunks writing."""
+    import csv
+
+    _write_reports_slowly(monkeypatch)
     gcp_file = tmp_path / "gcp_list.txt"
     camera = write_odm_block(gcp_file, np.random.default_rng(34), photos=192)
     folder = tmp_path / "reports"
@@ -179,15 +186,8 @@ def test_after_a_refused_report_stops_the_batch_no_worker_writes_another(tmp_pat
     import pytest
 
     from resection.core import FileError
-    from resection.core import batch as batch_module
 
-    write = batch_module.write_report_files
-
-    def slow_write(*args):
-        time.sleep(0.01)
-        write(*args)
-
-    monkeypatch.setattr(batch_module, "write_report_files", slow_write)
+    _write_reports_slowly(monkeypatch)
     gcp_file = tmp_path / "gcp_list.txt"
     camera = write_odm_block(gcp_file, np.random.default_rng(37), photos=192)
     folder = tmp_path / "reports"
